@@ -1,0 +1,36 @@
+# The two commands the README promises: `make book` and `make test`.
+# Both create .venv and install requirements.txt on a fresh machine.
+
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+export MPLBACKEND := Agg
+export PYDEVD_DISABLE_FILE_VALIDATION := 1
+
+.PHONY: book test lint venv clean student bench accuracy
+
+venv: $(STAMP)
+
+$(STAMP): requirements.txt pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -r requirements.txt
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	$(BIN)/python -m ipykernel install --sys-prefix --name python3 >/dev/null
+	touch $@
+
+## Build the site into _build/html, strictly: any warning or cell error fails.
+book: $(STAMP)
+	$(BIN)/jupyter-book build . -W -n --keep-going
+
+## Run every test: unit, property, oracle and doctests, and every notebook (nbmake).
+test: $(STAMP)
+	$(BIN)/ruff check rotlib tests tools benchmarks
+	$(BIN)/python -m pytest -n 2 tests rotlib notebooks --nbmake --nbmake-timeout=300
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+
+clean:
+	rm -rf _build .pytest_cache .hypothesis

@@ -1,0 +1,135 @@
+"""Input validation shared by every module (the error contract, CONVENTIONS §3).
+
+Every public function turns its inputs into float64 arrays with
+:func:`as_array`, which names the argument in every error it raises. The
+checks are single cheap passes over the data: one conversion, one shape
+check, one finiteness test.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["as_array", "as_rotation_matrix", "as_quaternion", "rotation_atol"]
+
+_TAILS = {1: "(...)", 3: "(..., 3)", 4: "(..., 4)", 33: "(..., 3, 3)"}
+
+
+def _describe(tail: tuple[int, ...]) -> str:
+    return "(" + ", ".join(["..."] + [str(n) for n in tail]) + ")"
+
+
+def as_array(x, name: str, tail: tuple[int, ...] = ()) -> np.ndarray:
+    """Return ``x`` as a float64 array whose trailing dimensions are ``tail``.
+
+    Raises :class:`ValueError` naming ``name`` if ``x`` is not real numeric,
+    has the wrong trailing shape, or contains NaN or infinity. The input is
+    never modified; the result may share memory with it, so callers must not
+    write into it.
+    """
+    arr = np.asarray(x)
+    if arr.dtype.kind not in "biuf":
+        if arr.dtype.kind == "c":
+            raise ValueError(f"{name} must be real, got a complex array")
+        try:
+            arr = arr.astype(np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"{name} must be an array of real numbers, got dtype {arr.dtype}"
+            ) from None
+    elif arr.dtype != np.float64:
+        arr = arr.astype(np.float64)
+    if tail:
+        n = len(tail)
+        if arr.ndim < n or arr.shape[arr.ndim - n :] != tail:
+            raise ValueError(
+                f"{name} must have shape {_describe(tail)}, got shape {arr.shape}"
+            )
+    if not np.isfinite(arr).all():
+        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
+    return arr
+
+
+def rotation_atol(x) -> float:
+    """Tolerance for accepting ``x`` as a rotation matrix.
+
+    float64 input: 1e-6, loose enough for matrices that went through a few
+    thousand products, tight enough to reject anything that is not a
+    rotation. Lower-precision input (float32, float16) gets 50 ulps of its
+    own type, since rounding a rotation to float32 alone costs ~1e-7.
+    """
+    dtype = getattr(x, "dtype", None)
+    if dtype is not None and dtype.kind == "f" and dtype.itemsize < 8:
+        return max(1e-6, 50 * float(np.finfo(dtype).eps))
+    return 1e-6
+
+
+def orthogonality_error(R: np.ndarray) -> np.ndarray:
+    """Max-abs entry of ``R^T R - I`` over the last two axes (float64 input)."""
+    G = np.matmul(np.swapaxes(R, -1, -2), R)
+    G[..., 0, 0] -= 1.0
+    G[..., 1, 1] -= 1.0
+    G[..., 2, 2] -= 1.0
+    return np.abs(G).max(axis=(-2, -1))
+
+
+def det3(R: np.ndarray) -> np.ndarray:
+    """Determinant of (..., 3, 3) arrays by the triple product (no LAPACK call)."""
+    a, b, c = R[..., 0, :], R[..., 1, :], R[..., 2, :]
+    return (
+        a[..., 0] * (b[..., 1] * c[..., 2] - b[..., 2] * c[..., 1])
+        - a[..., 1] * (b[..., 0] * c[..., 2] - b[..., 2] * c[..., 0])
+        + a[..., 2] * (b[..., 0] * c[..., 1] - b[..., 1] * c[..., 0])
+    )
+
+
+def rotation_problem(R: np.ndarray, atol: float) -> str | None:
+    """Describe why ``R`` (float64, (..., 3, 3)) is not a batch of rotations, or None."""
+    if R.size == 0:
+        return None
+    err = orthogonality_error(R)
+    worst = float(err.max())
+    if worst > atol:
+        idx = np.unravel_index(int(err.argmax()), err.shape) if err.ndim else ()
+        where = f" at index {idx}" if idx else ""
+        return (
+            f"is not orthogonal: max |R^T R - I| = {worst:.3g}{where} "
+            f"exceeds the tolerance {atol:.3g}"
+        )
+    det = det3(R)
+    if (det < 0).any():
+        return "has determinant -1: a reflection, not a rotation"
+    return None
+
+
+def as_rotation_matrix(R, name: str = "R", atol: float | None = None) -> np.ndarray:
+    """Validate a (batch of) rotation matrices and return it as float64."""
+    arr = as_array(R, name, (3, 3))
+    tol = rotation_atol(np.asarray(R)) if atol is None else atol
+    problem = rotation_problem(arr, tol)
+    if problem is not None:
+        raise ValueError(f"{name} {problem}")
+    return arr
+
+
+def as_quaternion(q, name: str = "q", normalize: bool = True) -> np.ndarray:
+    """Validate quaternions (..., 4); with ``normalize``, return unit quaternions.
+
+    A zero quaternion cannot be normalized and raises :class:`ValueError`.
+    """
+    arr = as_array(q, name, (4,))
+    if not normalize:
+        return arr
+    n = np.sqrt(np.einsum("...i,...i->...", arr, arr))
+    if n.size and not (1e-150 < n.min() and n.max() < 1e150):
+        # Rescale first so that squares neither underflow nor overflow.
+        scale = np.abs(arr).max(axis=-1, keepdims=True)
+        scaled = np.divide(arr, scale, out=np.zeros_like(arr), where=scale > 0)
+        n = np.sqrt(np.einsum("...i,...i->...", scaled, scaled)) * scale[..., 0]
+        arr = scaled * (scale / np.where(n == 0, 1.0, n)[..., None])
+        if (n == 0).any():
+            raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
+        return arr
+    if (n == 0).any():
+        raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
+    return arr / n[..., None]

@@ -1,0 +1,219 @@
+"""Matplotlib helpers for the course: frame triads, a gimbal rig, animations.
+
+Imported lazily (``rotlib.plotting`` on first access), so ``import rotlib``
+needs only NumPy. Every drawing function takes a 3-D ``Axes`` and returns the
+artists it added, so an animation's update function can remove and redraw
+them.
+
+Examples
+--------
+>>> import matplotlib
+>>> matplotlib.use("Agg")
+>>> import rotlib as rl
+>>> ax = rl.plotting.axes3d()
+>>> len(rl.plotting.draw_frame(ax, rl.so3.rot_z(0.5), label="B"))  # 3 arrows, 3 labels
+6
+"""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib import animation
+
+from ._validation import as_array
+from .euler import _parse
+from .euler import to_matrix as _euler_to_matrix
+from .so3 import _elementary
+
+__all__ = ["axes3d", "draw_frame", "draw_gimbal", "animate", "to_jshtml"]
+
+AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")
+
+
+def axes3d(ax=None, lim: float = 1.2, title: str | None = None, figsize=(4, 4)):
+    """Return a 3-D axes with equal aspect, limits ``[-lim, lim]`` and labels.
+
+    Parameters
+    ----------
+    ax : Axes3D, optional
+        Reuse (and clear) this axes; by default a new figure is made.
+    lim : float
+        Half-width of the cube shown.
+    title : str, optional
+    figsize : tuple
+        Size of the new figure, if one is made.
+
+    Returns
+    -------
+    Axes3D
+    """
+    if ax is None:
+        fig = plt.figure(figsize=figsize)
+        ax = fig.add_subplot(projection="3d")
+    else:
+        ax.cla()
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_zlim(-lim, lim)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.set_zlabel("z")
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def draw_frame(
+    ax,
+    R=None,
+    origin=(0.0, 0.0, 0.0),
+    scale: float = 1.0,
+    label: str | None = None,
+    alpha: float = 1.0,
+    linewidth: float = 2.0,
+    colors=AXIS_COLORS,
+):
+    r"""Draw the frame :math:`R` as a triad of arrows (x red, y green, z blue).
+
+    The columns of :math:`R` are the rotated frame's axes expressed in the
+    fixed frame, so the arrows are ``R[:, 0]``, ``R[:, 1]``, ``R[:, 2]``.
+
+    Parameters
+    ----------
+    ax : Axes3D
+    R : array_like, shape (3, 3), optional
+        Any 3x3 matrix (a reflection can be drawn too); identity by default.
+    origin : array_like, shape (3,)
+    scale : float
+        Arrow length.
+    label : str, optional
+        Text at the arrow tips, e.g. ``"B"`` gives ``x_B``, ``y_B``, ``z_B``.
+    alpha, linewidth : float
+    colors : sequence of three colors
+
+    Returns
+    -------
+    list of matplotlib artists
+    """
+    M = np.eye(3) if R is None else as_array(R, "R", (3, 3))
+    if M.shape != (3, 3):
+        raise ValueError(f"R must have shape (3, 3), got shape {M.shape}")
+    o = as_array(origin, "origin", (3,))
+    artists = []
+    for n, name in enumerate("xyz"):
+        d = scale * M[:, n]
+        artists.append(
+            ax.quiver(*o, *d, color=colors[n], alpha=alpha, linewidth=linewidth,
+                      arrow_length_ratio=0.15)
+        )
+        if label is not None:
+            tip = o + 1.12 * d
+            artists.append(ax.text(*tip, f"${name}_{{{label}}}$", color=colors[n], alpha=alpha))
+    return artists
+
+
+def _ring(radius: float, axis: int, n: int = 64) -> np.ndarray:
+    """Points (n, 3) of a circle of ``radius`` in the plane normal to ``axis``."""
+    t = np.linspace(0.0, 2.0 * np.pi, n)
+    pts = np.zeros((n, 3))
+    i, j = (axis + 1) % 3, (axis + 2) % 3
+    pts[:, i] = radius * np.cos(t)
+    pts[:, j] = radius * np.sin(t)
+    return pts
+
+
+def draw_gimbal(ax, angles, seq: str = "ZYX", degrees: bool = False):
+    r"""Draw a three-ring gimbal rig set to the Euler angles ``angles``.
+
+    Ring ``n`` (outermost first) spins about the ``n``-th axis of an
+    intrinsic sequence; each ring carries the rings inside it. With ``"ZYX"``
+    the outer ring turns about z (yaw), the middle about its y (pitch), the
+    inner about its x (roll). When the middle angle is at gimbal lock
+    (:math:`\pm 90^\circ` for Tait-Bryan), the outer and inner rings lie in
+    one plane and their axes coincide: one degree of freedom is lost.
+
+    Parameters
+    ----------
+    ax : Axes3D
+    angles : array_like, shape (3,)
+    seq : str
+        An intrinsic (uppercase) sequence.
+    degrees : bool
+
+    Returns
+    -------
+    list of matplotlib artists
+    """
+    axes_idx, intrinsic = _parse(seq)
+    if not intrinsic:
+        raise ValueError(f"seq must be an intrinsic (uppercase) sequence for a gimbal, got {seq!r}")
+    a = as_array(angles, "angles", (3,))
+    if a.shape != (3,):
+        raise ValueError(f"angles must have shape (3,), got shape {a.shape}")
+    if degrees:
+        a = np.deg2rad(a)
+    artists = []
+    frame = np.eye(3)
+    radii = (1.0, 0.82, 0.64)
+    colors = ("tab:purple", "tab:orange", "tab:cyan")
+    for n in range(3):
+        frame = frame @ _elementary(a[n], axes_idx[n])
+        # Ring n turns about its own diameter (axis n): draw it in the plane
+        # normal to another axis, the next one of the sequence.
+        ring_axis = axes_idx[n + 1] if n < 2 else 3 - axes_idx[1] - axes_idx[2]
+        pts = _ring(radii[n], ring_axis) @ frame.T
+        (line,) = ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], color=colors[n], linewidth=3)
+        artists.append(line)
+        spin = frame[:, axes_idx[n]] * radii[n] * 1.15
+        (ax_line,) = ax.plot([-spin[0], spin[0]], [-spin[1], spin[1]], [-spin[2], spin[2]],
+                             color=colors[n], linestyle="--", linewidth=1)
+        artists.append(ax_line)
+    R = _euler_to_matrix(a, seq)
+    artists += draw_frame(ax, R, scale=0.5, linewidth=2.5)
+    return artists
+
+
+def animate(fig, update, frames, interval: int = 80, blit: bool = False):
+    """Wrap :class:`matplotlib.animation.FuncAnimation` with the course's defaults.
+
+    Parameters
+    ----------
+    fig : Figure
+    update : callable
+        ``update(i)`` redraws frame ``i``.
+    frames : int or iterable
+    interval : int
+        Milliseconds between frames.
+    blit : bool
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+    """
+    return animation.FuncAnimation(fig, update, frames=frames, interval=interval, blit=blit)
+
+
+def to_jshtml(anim, default_mode: str = "loop"):
+    """Render an animation as a self-contained JavaScript player.
+
+    The frames are embedded in the HTML, so the player works on the static
+    site without a kernel. The figure is closed so that the notebook does not
+    also show its last frame as a still image.
+
+    Parameters
+    ----------
+    anim : matplotlib.animation.Animation
+    default_mode : {"loop", "once", "reflect"}
+
+    Returns
+    -------
+    IPython.display.HTML
+    """
+    from IPython.display import HTML
+
+    html = anim.to_jshtml(default_mode=default_mode)
+    plt.close(anim._fig)
+    return HTML(html)
+

@@ -1,0 +1,561 @@
+r"""Quaternions: Hamilton's four-number representation (slides 20-25).
+
+A quaternion :math:`Q = q_0 + i q_1 + j q_2 + k q_3` is stored
+**scalar-first** as ``(w, x, y, z) = (q_0, q_1, q_2, q_3)`` and multiplied
+with the **Hamilton** rule :math:`i^2 = j^2 = k^2 = ijk = -1` (so
+:math:`ij = k`). The unit quaternion for a rotation by :math:`\theta` about
+the unit axis :math:`\hat k` is
+
+.. math::
+
+   Q_{\hat k, \theta} = \left(\cos\tfrac{\theta}{2},\ \hat k \sin\tfrac{\theta}{2}\right),
+
+it rotates a vector :math:`p` by :math:`P_b = Q P_a Q^*` with
+:math:`P = (0, p)`, and :math:`Q` and :math:`-Q` are the same rotation (the
+double cover of SO(3) by :math:`S^3`).
+
+Functions that need a rotation normalize their quaternion inputs (that is
+not an error); a zero quaternion raises :class:`ValueError`. Shapes:
+quaternions ``(..., 4)``, vectors ``(..., 3)``, angles ``(...)``, matrices
+``(..., 3, 3)``; batch dimensions broadcast.
+
+References
+----------
+W. R. Hamilton, "On quaternions; or on a new system of imaginaries in
+algebra", *Philosophical Magazine*, 1844.
+J. Diebel, "Representing attitude: Euler angles, unit quaternions, and
+rotation vectors", Stanford University, 2006.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._validation import as_array, as_quaternion, as_rotation_matrix
+
+__all__ = [
+    "identity",
+    "multiply",
+    "conjugate",
+    "inverse",
+    "normalize",
+    "canonical",
+    "rotate",
+    "from_axis_angle",
+    "to_axis_angle",
+    "from_rotvec",
+    "to_rotvec",
+    "from_matrix",
+    "to_matrix",
+    "angle_between",
+]
+
+
+# ---------------------------------------------------------------------------
+# Kernels on validated float64 arrays (no checks). Other modules use these.
+# ---------------------------------------------------------------------------
+
+
+def _multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    pw, px, py, pz = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
+    qw, qx, qy, qz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    shape = np.broadcast_shapes(p.shape, q.shape)
+    out = np.empty(shape)
+    out[..., 0] = pw * qw - px * qx - py * qy - pz * qz
+    out[..., 1] = pw * qx + px * qw + py * qz - pz * qy
+    out[..., 2] = pw * qy - px * qz + py * qw + pz * qx
+    out[..., 3] = pw * qz + px * qy - py * qx + pz * qw
+    return out
+
+
+def _canonical_unit(q: np.ndarray) -> np.ndarray:
+    """Flip signs so that w > 0, or w == 0 and the first non-zero of x, y, z > 0."""
+    key = q[..., 0]
+    for i in (1, 2, 3):
+        key = np.where(key == 0, q[..., i], key)
+    return np.where((key < 0)[..., None], -q, q)
+
+
+def _to_matrix_unit(q: np.ndarray) -> np.ndarray:
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz = x * y, x * z, y * z
+    wx, wy, wz = w * x, w * y, w * z
+    R = np.empty(q.shape[:-1] + (3, 3))
+    R[..., 0, 0] = 1.0 - 2.0 * (yy + zz)
+    R[..., 0, 1] = 2.0 * (xy - wz)
+    R[..., 0, 2] = 2.0 * (xz + wy)
+    R[..., 1, 0] = 2.0 * (xy + wz)
+    R[..., 1, 1] = 1.0 - 2.0 * (xx + zz)
+    R[..., 1, 2] = 2.0 * (yz - wx)
+    R[..., 2, 0] = 2.0 * (xz - wy)
+    R[..., 2, 1] = 2.0 * (yz + wx)
+    R[..., 2, 2] = 1.0 - 2.0 * (xx + yy)
+    return R
+
+
+def _from_matrix_unchecked(R: np.ndarray) -> np.ndarray:
+    """Largest-component (Shepperd) conversion; returns canonical unit quaternions."""
+    batch = R.shape[:-2]
+    Rf = R.reshape(-1, 3, 3)
+    n = Rf.shape[0]
+    d0, d1, d2 = Rf[:, 0, 0], Rf[:, 1, 1], Rf[:, 2, 2]
+    tr = d0 + d1 + d2
+    choice = np.stack([tr, d0, d1, d2], axis=-1).argmax(axis=-1)
+    q = np.empty((n, 4))
+    # Branch w: 4 w^2 = 1 + tr is the largest of the four squares.
+    m = choice == 0
+    if m.any():
+        Rm = Rf[m]
+        q[m, 0] = 1.0 + tr[m]
+        q[m, 1] = Rm[:, 2, 1] - Rm[:, 1, 2]
+        q[m, 2] = Rm[:, 0, 2] - Rm[:, 2, 0]
+        q[m, 3] = Rm[:, 1, 0] - Rm[:, 0, 1]
+    # Branches x, y, z: 4 q_i^2 = 1 - tr + 2 R_ii is the largest.
+    for i in (0, 1, 2):
+        m = choice == i + 1
+        if not m.any():
+            continue
+        j, k = (i + 1) % 3, (i + 2) % 3
+        Rm = Rf[m]
+        q[m, 1 + i] = 1.0 - tr[m] + 2.0 * Rm[:, i, i]
+        q[m, 1 + j] = Rm[:, j, i] + Rm[:, i, j]
+        q[m, 1 + k] = Rm[:, k, i] + Rm[:, i, k]
+        q[m, 0] = Rm[:, k, j] - Rm[:, j, k]
+    q /= np.sqrt(np.einsum("ij,ij->i", q, q))[:, None]
+    return _canonical_unit(q).reshape(batch + (4,))
+
+
+def _rotate_unit(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    u = q[..., 1:]
+    t = 2.0 * np.cross(u, v)
+    return v + q[..., :1] * t + np.cross(u, t)
+
+
+def _to_axis_angle_unit(q: np.ndarray):
+    q = np.where(q[..., :1] < 0, -q, q)
+    v = q[..., 1:]
+    s = np.sqrt(np.einsum("...i,...i->...", v, v))
+    angle = 2.0 * np.arctan2(s, q[..., 0])
+    safe = s > 0
+    axis = np.where(safe[..., None], v / np.where(safe, s, 1.0)[..., None], [1.0, 0.0, 0.0])
+    return axis, angle
+
+
+def _half_angle_ratio(theta: np.ndarray) -> np.ndarray:
+    """sin(theta/2) / theta, exact at and near 0."""
+    return 0.5 * np.sinc(theta / (2.0 * np.pi))
+
+
+def _to_rotvec_unit(q: np.ndarray) -> np.ndarray:
+    q = np.where((q[..., :1] < 0), -q, q)
+    v = q[..., 1:]
+    s = np.sqrt(np.einsum("...i,...i->...", v, v))
+    w = q[..., 0]
+    angle = 2.0 * np.arctan2(s, w)
+    # angle / s -> 2 / w as s -> 0 (w -> 1), with no 0 / 0.
+    ratio = np.where(s > 0, angle / np.where(s > 0, s, 1.0), 2.0 / np.where(w > 0, w, 1.0))
+    return v * ratio[..., None]
+
+
+def _from_rotvec(v: np.ndarray) -> np.ndarray:
+    theta = np.sqrt(np.einsum("...i,...i->...", v, v))
+    q = np.empty(v.shape[:-1] + (4,))
+    q[..., 0] = np.cos(0.5 * theta)
+    q[..., 1:] = v * _half_angle_ratio(theta)[..., None]
+    return q
+
+
+# ---------------------------------------------------------------------------
+# Public API
+# ---------------------------------------------------------------------------
+
+
+def identity() -> np.ndarray:
+    """The identity quaternion :math:`(1, 0, 0, 0)`.
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> rl.quaternion.identity()
+    array([1., 0., 0., 0.])
+    """
+    return np.array([1.0, 0.0, 0.0, 0.0])
+
+
+def multiply(p, q) -> np.ndarray:
+    r"""Hamilton product :math:`PQ` (slide 20).
+
+    .. math::
+
+       (p_0, \mathbf p)(q_0, \mathbf q) = \left(p_0 q_0 - \mathbf p \cdot
+       \mathbf q,\ p_0 \mathbf q + q_0 \mathbf p + \mathbf p \times \mathbf q
+       \right)
+
+    It is the quaternion algebra itself, so inputs are not normalized. For
+    unit quaternions, ``multiply(p, q)`` is the rotation "first ``q``, then
+    ``p``", matching the matrix product ``to_matrix(p) @ to_matrix(q)``.
+
+    Parameters
+    ----------
+    p, q : array_like, shape (..., 4)
+        Scalar-first quaternions; batch shapes broadcast.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> i, j = [0, 1, 0, 0], [0, 0, 1, 0]
+    >>> rl.quaternion.multiply(i, j)  # ij = k
+    array([0., 0., 0., 1.])
+    """
+    return _multiply(as_quaternion(p, "p", normalize=False), as_quaternion(q, "q", normalize=False))
+
+
+def conjugate(q) -> np.ndarray:
+    r"""Quaternion conjugate :math:`Q^* = (q_0, -\mathbf q)` (slide 20).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> rl.quaternion.conjugate([1.0, 2.0, 3.0, 4.0])
+    array([ 1., -2., -3., -4.])
+    """
+    q = as_quaternion(q, "q", normalize=False)
+    out = -q
+    out[..., 0] = q[..., 0]
+    return out
+
+
+def inverse(q) -> np.ndarray:
+    r"""Multiplicative inverse :math:`Q^{-1} = Q^* / \lVert Q \rVert^2` (slide 22).
+
+    For a unit quaternion the inverse is the conjugate.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Non-zero quaternions.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Raises
+    ------
+    ValueError
+        If ``q`` contains a zero quaternion.
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> rl.quaternion.multiply([0.0, 0.0, 2.0, 0.0], rl.quaternion.inverse([0.0, 0.0, 2.0, 0.0]))
+    array([1., 0., 0., 0.])
+    """
+    q = as_quaternion(q, "q", normalize=False)
+    scale = np.abs(q).max(axis=-1, keepdims=True)
+    if (scale == 0).any():
+        raise ValueError("q contains a zero quaternion, which has no inverse")
+    qs = q / scale  # rescaled so that the squared norm cannot under- or overflow
+    out = -qs
+    out[..., 0] = qs[..., 0]
+    return out / (np.einsum("...i,...i->...", qs, qs)[..., None] * scale)
+
+
+def normalize(q) -> np.ndarray:
+    r"""Scale to unit norm, :math:`Q / \lVert Q \rVert`: a point on :math:`S^3`.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Non-zero quaternions (any scale, overflow-safe).
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Raises
+    ------
+    ValueError
+        If ``q`` contains a zero quaternion.
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> rl.quaternion.normalize([0.0, 3.0, 0.0, 4.0])
+    array([0. , 0.6, 0. , 0.8])
+    """
+    return as_quaternion(q, "q")
+
+
+def canonical(q) -> np.ndarray:
+    r"""The unit representative with :math:`w \ge 0` of :math:`\pm Q`.
+
+    Normalizes, then flips the sign so that ``w > 0``; when ``w == 0`` (a
+    rotation by exactly :math:`\pi`) the first non-zero of ``x, y, z`` is
+    made positive, so the result is unique.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> rl.quaternion.canonical([-1.0, 0.0, 0.0, 0.0])
+    array([ 1., -0., -0., -0.])
+    """
+    return _canonical_unit(as_quaternion(q, "q"))
+
+
+def rotate(q, v) -> np.ndarray:
+    r"""Rotate vectors: :math:`P_b = Q P_a Q^*` with :math:`P = (0, \mathbf p)` (slide 23).
+
+    Evaluated without forming the two products, as
+    :math:`\mathbf t = 2\,\mathbf q \times \mathbf p`,
+    :math:`\mathbf p' = \mathbf p + q_0 \mathbf t + \mathbf q \times \mathbf t`,
+    which equals ``to_matrix(q) @ v``.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions (normalized for you).
+    v : array_like, shape (..., 3)
+        Vectors; batch shapes broadcast with ``q``.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> q = [np.sqrt(0.5), 0.0, np.sqrt(0.5), 0.0]  # slide 24: 90 deg about y
+    >>> np.round(rl.quaternion.rotate(q, [0.0, 0.0, 1.0]), 12) + 0.0
+    array([1., 0., 0.])
+    """
+    return _rotate_unit(as_quaternion(q, "q"), as_array(v, "v", (3,)))
+
+
+def from_axis_angle(axis, angle) -> np.ndarray:
+    r"""Quaternion :math:`(\cos\frac{\theta}{2}, \hat k \sin\frac{\theta}{2})` (slide 23).
+
+    Parameters
+    ----------
+    axis : array_like, shape (..., 3)
+        Rotation axes, normalized for you. A zero axis is allowed only with
+        a zero angle (the identity).
+    angle : array_like, shape (...)
+        Angles in radians; any real value (no canonicalization, so the
+        double cover shows: ``angle + 2 pi`` gives ``-q``).
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Raises
+    ------
+    ValueError
+        For a zero axis with a non-zero angle.
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> rl.quaternion.from_axis_angle([0, 0, 2], np.pi)
+    array([6.123234e-17, 0.000000e+00, 0.000000e+00, 1.000000e+00])
+    """
+    from .axis_angle import _unit_axis
+
+    k, theta = _unit_axis(axis, angle)
+    q = np.empty(np.broadcast_shapes(k.shape[:-1], theta.shape) + (4,))
+    q[..., 0] = np.cos(0.5 * theta)
+    q[..., 1:] = k * np.sin(0.5 * theta)[..., None]
+    return q
+
+
+def to_axis_angle(q):
+    r"""Axis and angle of quaternions (slide 23 read backwards).
+
+    .. math::
+
+       \theta = 2\operatorname{atan2}(\lVert\mathbf q\rVert, |q_0|), \qquad
+       \hat k = \operatorname{sign}(q_0)\,\mathbf q / \lVert\mathbf q\rVert
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions (normalized for you; ``q`` and ``-q`` give the same result).
+
+    Returns
+    -------
+    axis : ndarray, shape (..., 3)
+        Unit axes. At angle 0 the axis is arbitrary and ``(1, 0, 0)`` is
+        returned.
+    angle : ndarray, shape (...)
+        Angles in :math:`[0, \pi]`.
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> axis, angle = rl.quaternion.to_axis_angle([0.5, 0.5, 0.5, 0.5])
+    >>> axis, float(np.degrees(angle))
+    (array([0.57735027, 0.57735027, 0.57735027]), 120.0)
+    """
+    return _to_axis_angle_unit(as_quaternion(q, "q"))
+
+
+def from_rotvec(rotvec) -> np.ndarray:
+    r"""Quaternion of a rotation vector :math:`\boldsymbol\omega = \hat k\theta`.
+
+    Uses :math:`\sin(\theta/2)/\theta` in its exact ``sinc`` form, so tiny
+    vectors keep full relative precision.
+
+    Parameters
+    ----------
+    rotvec : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> rl.quaternion.from_rotvec([1e-20, 0.0, 0.0])
+    array([1.e+00, 5.e-21, 0.e+00, 0.e+00])
+    """
+    return _from_rotvec(as_array(rotvec, "rotvec", (3,)))
+
+
+def to_rotvec(q) -> np.ndarray:
+    r"""Rotation vector :math:`\hat k\theta` with :math:`\theta \in [0, \pi]`.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions (normalized for you; sign-invariant).
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> rl.quaternion.to_rotvec([0.0, 0.0, 0.0, -1.0])  # pi about z
+    array([ 0.        ,  0.        , -3.14159265])
+    """
+    return _to_rotvec_unit(as_quaternion(q, "q"))
+
+
+def from_matrix(R) -> np.ndarray:
+    r"""Unit quaternions of rotation matrices, by largest-component branching.
+
+    Of the four squares :math:`4q_0^2 = 1 + \operatorname{tr} R` and
+    :math:`4q_i^2 = 1 - \operatorname{tr} R + 2R_{ii}`, the largest is used
+    as the pivot and the other components come from sums and differences of
+    off-diagonal entries (Shepperd 1978). Every result keeps full precision,
+    including rotations by :math:`\pi` about mixed-sign axes.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+        Rotation matrices.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Canonical unit quaternions (:math:`w \ge 0`, see :func:`canonical`).
+
+    Raises
+    ------
+    ValueError
+        If ``R`` is not a rotation matrix.
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> rl.quaternion.from_matrix(np.diag([1.0, -1.0, -1.0]))  # pi about x
+    array([0., 1., 0., 0.])
+    """
+    return _from_matrix_unchecked(as_rotation_matrix(R, "R"))
+
+
+def to_matrix(q) -> np.ndarray:
+    r"""Rotation matrices of quaternions (normalized for you).
+
+    .. math::
+
+       R = \begin{pmatrix}
+       1 - 2(y^2 + z^2) & 2(xy - wz) & 2(xz + wy) \\
+       2(xy + wz) & 1 - 2(x^2 + z^2) & 2(yz - wx) \\
+       2(xz - wy) & 2(yz + wx) & 1 - 2(x^2 + y^2)
+       \end{pmatrix}
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> rl.quaternion.to_matrix([0.0, 0.0, 0.0, 1.0])  # pi about z
+    array([[-1.,  0.,  0.],
+           [ 0., -1.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    return _to_matrix_unit(as_quaternion(q, "q"))
+
+
+def angle_between(p, q) -> np.ndarray:
+    r"""Rotation angle from ``p`` to ``q``, in :math:`[0, \pi]`, sign-invariant.
+
+    With :math:`q' = \pm q` on the same hemisphere as :math:`p`,
+
+    .. math::
+
+       \theta = 4 \operatorname{atan2}(\lVert p - q' \rVert, \lVert p + q' \rVert),
+
+    which is exact at every angle, unlike :math:`2\arccos|p\cdot q|`.
+
+    Parameters
+    ----------
+    p, q : array_like, shape (..., 4)
+        Quaternions (normalized for you); batch shapes broadcast.
+
+    Returns
+    -------
+    ndarray, shape (...)
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> p = rl.quaternion.from_rotvec([np.pi / 2, 0, 0])
+    >>> q = rl.quaternion.from_rotvec([0, np.pi / 2, 0])
+    >>> float(np.degrees(rl.quaternion.angle_between(p, -q)))  # slide 25
+    120.0
+    """
+    p = as_quaternion(p, "p")
+    q = as_quaternion(q, "q")
+    d = np.einsum("...i,...i->...", p, q)
+    q = np.where((d < 0)[..., None], -q, q)
+    return 4.0 * np.arctan2(np.linalg.norm(p - q, axis=-1), np.linalg.norm(p + q, axis=-1))

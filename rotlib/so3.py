@@ -1,0 +1,446 @@
+r"""The rotation group SO(3): rotation matrices, the hub of every conversion.
+
+.. math::
+
+   SO(3) = \{ R \in \mathbb{R}^{3\times 3} \mid R R^\top = I,\ \det R = +1 \}
+
+Conventions (see the book's conventions page): right-handed frames, column
+vectors, active rotations :math:`v' = R v`, angles in radians. Every function
+broadcasts over leading batch dimensions: matrices have shape ``(..., 3, 3)``,
+vectors ``(..., 3)``, angles ``(...)``.
+
+References
+----------
+K. M. Lynch and F. C. Park, *Modern Robotics*, Cambridge University Press,
+2017, chapter 3.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._validation import (
+    as_array,
+    as_rotation_matrix,
+    det3,
+)
+from ._validation import (
+    orthogonality_error as _orth_err,
+)
+
+__all__ = [
+    "rot_x",
+    "rot_y",
+    "rot_z",
+    "hat",
+    "vee",
+    "is_rotation_matrix",
+    "check_rotation_matrix",
+    "orthonormalize",
+    "orthogonality_error",
+    "angle_between",
+    "random",
+]
+
+
+def _elementary(angle, axis: int, name: str = "angle") -> np.ndarray:
+    a = as_array(angle, name)
+    c, s = np.cos(a), np.sin(a)
+    R = np.zeros(a.shape + (3, 3))
+    i, j = (axis + 1) % 3, (axis + 2) % 3
+    R[..., axis, axis] = 1.0
+    R[..., i, i] = c
+    R[..., j, j] = c
+    R[..., i, j] = -s
+    R[..., j, i] = s
+    return R
+
+
+def rot_x(angle) -> np.ndarray:
+    r"""Rotation about the x axis (slide 7's :math:`R_x(\psi)`).
+
+    .. math::
+
+       R_x(a) = \begin{pmatrix} 1 & 0 & 0 \\ 0 & \cos a & -\sin a \\
+                0 & \sin a & \cos a \end{pmatrix}
+
+    Parameters
+    ----------
+    angle : array_like, shape (...)
+        Rotation angle in radians (right-hand rule about +x).
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> rl.so3.rot_x(np.pi / 2) @ [0.0, 1.0, 0.0]
+    array([0.000000e+00, 6.123234e-17, 1.000000e+00])
+    """
+    return _elementary(angle, 0)
+
+
+def rot_y(angle) -> np.ndarray:
+    r"""Rotation about the y axis (slide 5's :math:`R_y(\theta)`).
+
+    .. math::
+
+       R_y(a) = \begin{pmatrix} \cos a & 0 & \sin a \\ 0 & 1 & 0 \\
+                -\sin a & 0 & \cos a \end{pmatrix}
+
+    Parameters
+    ----------
+    angle : array_like, shape (...)
+        Rotation angle in radians (right-hand rule about +y).
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> rl.so3.rot_y([0.0, np.pi]).shape
+    (2, 3, 3)
+    """
+    return _elementary(angle, 1)
+
+
+def rot_z(angle) -> np.ndarray:
+    r"""Rotation about the z axis (slide 5's :math:`R_z(\phi)`).
+
+    .. math::
+
+       R_z(a) = \begin{pmatrix} \cos a & -\sin a & 0 \\ \sin a & \cos a & 0 \\
+                0 & 0 & 1 \end{pmatrix}
+
+    Parameters
+    ----------
+    angle : array_like, shape (...)
+        Rotation angle in radians (right-hand rule about +z).
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> np.round(rl.so3.rot_z(np.pi / 2) @ [1.0, 0.0, 0.0], 12)
+    array([0., 1., 0.])
+    """
+    return _elementary(angle, 2)
+
+
+def hat(v) -> np.ndarray:
+    r"""Skew-symmetric matrix :math:`S(v)` with :math:`S(v)\,w = v \times w`.
+
+    .. math::
+
+       S(v) = \begin{pmatrix} 0 & -v_3 & v_2 \\ v_3 & 0 & -v_1 \\
+              -v_2 & v_1 & 0 \end{pmatrix}
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    See Also
+    --------
+    vee : the inverse map.
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> rl.so3.hat([1.0, 2.0, 3.0]) @ [4.0, 5.0, 6.0]
+    array([-3.,  6., -3.])
+    """
+    v = as_array(v, "v", (3,))
+    S = np.zeros(v.shape[:-1] + (3, 3))
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    S[..., 0, 1] = -z
+    S[..., 0, 2] = y
+    S[..., 1, 0] = z
+    S[..., 1, 2] = -x
+    S[..., 2, 0] = -y
+    S[..., 2, 1] = x
+    return S
+
+
+def vee(S) -> np.ndarray:
+    r"""Vector of the skew-symmetric part of ``S``: the inverse of :func:`hat`.
+
+    .. math::
+
+       \operatorname{vee}(S) = \tfrac12 \begin{pmatrix} S_{32} - S_{23} \\
+       S_{13} - S_{31} \\ S_{21} - S_{12} \end{pmatrix}
+
+    Only the skew-symmetric part :math:`(S - S^\top)/2` is used, so
+    ``vee(hat(v)) == v`` exactly and any symmetric part is ignored.
+
+    Parameters
+    ----------
+    S : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> rl.so3.vee(rl.so3.hat([1.0, -2.0, 0.5]))
+    array([ 1. , -2. ,  0.5])
+    """
+    S = as_array(S, "S", (3, 3))
+    out = np.empty(S.shape[:-2] + (3,))
+    out[..., 0] = 0.5 * (S[..., 2, 1] - S[..., 1, 2])
+    out[..., 1] = 0.5 * (S[..., 0, 2] - S[..., 2, 0])
+    out[..., 2] = 0.5 * (S[..., 1, 0] - S[..., 0, 1])
+    return out
+
+
+def orthogonality_error(R) -> np.ndarray:
+    r"""Frobenius norm of :math:`R^\top R - I`: how far ``R`` is from orthogonal.
+
+    Zero (up to rounding, ~1e-16) for a rotation; grows as products of
+    rotations accumulate rounding error (slide 19).
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    ndarray, shape (...)
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> float(rl.so3.orthogonality_error(2 * np.eye(3)))
+    5.196152422706632
+    """
+    R = as_array(R, "R", (3, 3))
+    G = np.matmul(np.swapaxes(R, -1, -2), R) - np.eye(3)
+    return np.sqrt(np.einsum("...ij,...ij->...", G, G))
+
+
+def is_rotation_matrix(R, atol: float = 1e-9) -> np.ndarray:
+    r"""Test :math:`R^\top R = I` and :math:`\det R = +1` within ``atol``.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+    atol : float
+        Tolerance on every entry of :math:`R^\top R - I` and on
+        :math:`\det R - 1`.
+
+    Returns
+    -------
+    ndarray of bool, shape (...)
+
+    Raises
+    ------
+    ValueError
+        If ``R`` has the wrong shape or contains NaN or infinity.
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> rl.so3.is_rotation_matrix([np.eye(3), np.diag([1.0, 1.0, -1.0])])
+    array([ True, False])
+    """
+    R = as_array(R, "R", (3, 3))
+    ok = _orth_err(R) <= atol
+    return ok & (np.abs(det3(R) - 1.0) <= atol)
+
+
+def check_rotation_matrix(R, atol: float = 1e-9, name: str = "R") -> np.ndarray:
+    """Return ``R`` as a float64 array, or raise if it is not a rotation.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+    atol : float
+        Tolerance on every entry of :math:`R^T R - I`.
+    name : str
+        The argument's name used in the error message.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3), float64
+
+    Raises
+    ------
+    ValueError
+        Naming ``name`` and what is wrong: the shape, non-finite entries, the
+        orthogonality error, or "determinant -1: a reflection".
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> rl.so3.check_rotation_matrix(np.diag([1, -1, 1]))
+    Traceback (most recent call last):
+        ...
+    ValueError: R has determinant -1: a reflection, not a rotation
+    """
+    return as_rotation_matrix(R, name, atol)
+
+
+def orthonormalize(R, method: str = "svd") -> np.ndarray:
+    r"""Project nearly orthogonal matrices back onto SO(3) (slide 19).
+
+    ``"svd"``
+        The nearest rotation in the Frobenius norm: with
+        :math:`R = U \Sigma V^\top`,
+        :math:`\hat R = U \operatorname{diag}(1, 1, \det U V^\top) V^\top`
+        (Higham 1989). The best possible fix, and symmetric in the columns.
+    ``"gram_schmidt"``
+        Keep the direction of the first column, make the second orthogonal
+        to it, and take the third as their cross product. Cheaper, but it
+        favours the first column and does not give the nearest rotation.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+        Finite matrices of full rank (any scale; they need not be close to a
+        rotation, but the result is only meaningful when they are).
+    method : {"svd", "gram_schmidt"}
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        Rotation matrices (orthogonal to ~1e-16, determinant +1).
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``method``, or (Gram-Schmidt) rank-deficient columns.
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> drifted = rl.so3.rot_z(0.3) + 1e-4 * np.arange(9).reshape(3, 3)
+    >>> bool(rl.so3.is_rotation_matrix(rl.so3.orthonormalize(drifted)))
+    True
+    """
+    if method not in ("svd", "gram_schmidt"):
+        raise ValueError(
+            f"method must be 'svd' or 'gram_schmidt', got {method!r}"
+        )
+    R = as_array(R, "R", (3, 3))
+    if method == "svd":
+        U, _, Vt = np.linalg.svd(R)
+        d = np.sign(det3(U) * det3(Vt))
+        d = np.where(d == 0, 1.0, d)
+        U = U.copy()
+        U[..., :, 2] *= d[..., None]
+        return np.matmul(U, Vt)
+    x = R[..., :, 0]
+    y = R[..., :, 1]
+    nx = np.linalg.norm(x, axis=-1)
+    if (nx == 0).any():
+        raise ValueError("R has a zero first column: Gram-Schmidt is undefined")
+    x = x / nx[..., None]
+    y = y - np.einsum("...i,...i->...", x, y)[..., None] * x
+    ny = np.linalg.norm(y, axis=-1)
+    if (ny <= 1e-12 * np.linalg.norm(R[..., :, 1], axis=-1)).any():
+        raise ValueError(
+            "R has parallel first and second columns: Gram-Schmidt is undefined"
+        )
+    y = y / ny[..., None]
+    z = np.cross(x, y)
+    return np.stack([x, y, z], axis=-1)
+
+
+def _angle_of(R: np.ndarray) -> np.ndarray:
+    """Rotation angle of rotation matrices by atan2(sin, cos), exact near 0 and pi."""
+    c = 0.5 * (R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2] - 1.0)
+    sx = R[..., 2, 1] - R[..., 1, 2]
+    sy = R[..., 0, 2] - R[..., 2, 0]
+    sz = R[..., 1, 0] - R[..., 0, 1]
+    s = 0.5 * np.sqrt(sx * sx + sy * sy + sz * sz)
+    return np.arctan2(s, c)
+
+
+def angle_between(R1, R2) -> np.ndarray:
+    r"""Geodesic angle between rotations: the angle of :math:`R_1^\top R_2`.
+
+    .. math::
+
+       \theta = \operatorname{atan2}\!\left(\tfrac12\lVert
+       \operatorname{vee}(D - D^\top)\rVert,\ \tfrac12(\operatorname{tr} D - 1)
+       \right), \qquad D = R_1^\top R_2
+
+    The atan2 form keeps full precision at every angle; the textbook
+    :math:`\arccos((\operatorname{tr} D - 1)/2)` loses half the digits near
+    0 and :math:`\pi` (see the chapter on numerics).
+
+    Parameters
+    ----------
+    R1, R2 : array_like, shape (..., 3, 3)
+        Rotation matrices; the batch shapes broadcast.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Angles in :math:`[0, \pi]`.
+
+    Raises
+    ------
+    ValueError
+        If either argument is not a rotation matrix.
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> R1 = rl.so3.rot_x(np.pi / 2)
+    >>> R2 = rl.so3.rot_y(np.pi / 2)
+    >>> float(np.degrees(rl.so3.angle_between(R1, R2)))  # slide 18
+    120.0
+    """
+    R1 = as_rotation_matrix(R1, "R1")
+    R2 = as_rotation_matrix(R2, "R2")
+    return _angle_of(np.matmul(np.swapaxes(R1, -1, -2), R2))
+
+
+def random(size=None, rng=None) -> np.ndarray:
+    r"""Rotations drawn uniformly from SO(3) (Haar measure).
+
+    Draws quaternions from a 4-D standard normal distribution and
+    normalizes them: the result is uniform on :math:`S^3`, so the rotations
+    are uniform on SO(3) (Shoemake 1992, *Uniform random rotations*).
+
+    Parameters
+    ----------
+    size : None, int or tuple of int
+        Batch shape. ``None`` returns a single ``(3, 3)`` matrix.
+    rng : None, int or numpy.random.Generator
+        Seed or generator, passed to :func:`numpy.random.default_rng`.
+
+    Returns
+    -------
+    ndarray, shape (\*size, 3, 3)
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> R = rl.so3.random(5, rng=0)
+    >>> R.shape, bool(rl.so3.is_rotation_matrix(R).all())
+    ((5, 3, 3), True)
+    """
+    from .quaternion import _to_matrix_unit
+
+    gen = np.random.default_rng(rng)
+    shape = () if size is None else ((size,) if np.isscalar(size) else tuple(size))
+    q = gen.standard_normal(shape + (4,))
+    n = np.linalg.norm(q, axis=-1, keepdims=True)
+    # A draw of exactly zero has probability zero; guard anyway.
+    q = np.where(n > 0, q / np.where(n > 0, n, 1.0), np.array([1.0, 0.0, 0.0, 0.0]))
+    return _to_matrix_unit(q)
+
