@@ -14,20 +14,24 @@ venv: $(STAMP)
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet --upgrade pip setuptools
 	$(BIN)/python -m pip install --quiet -r requirements.txt
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 >/dev/null
 	touch $@
 
+## Student notebooks (solution bodies replaced by stubs) into _build/student.
+student: $(STAMP)
+	$(BIN)/python tools/exercises.py student --out _build/student notebooks/*.ipynb
+
 ## Build the site into _build/html, strictly: any warning or cell error fails.
-book: $(STAMP)
+book: $(STAMP) student
 	$(BIN)/jupyter-book build . -W -n --keep-going
 
 ## Run every test: unit, property, oracle and doctests, and every notebook (nbmake).
 test: $(STAMP)
 	$(BIN)/ruff check rotlib tests tools benchmarks
-	$(BIN)/python -m pytest -n 2 tests rotlib notebooks --nbmake --nbmake-timeout=300
+	$(BIN)/python -m pytest -n 2 --dist loadgroup tests rotlib notebooks --nbmake --nbmake-timeout=300
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
