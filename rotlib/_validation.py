@@ -50,6 +50,26 @@ def as_array(x, name: str, tail: tuple[int, ...] = ()) -> np.ndarray:
     return arr
 
 
+def norm(v: np.ndarray) -> np.ndarray:
+    """Euclidean norm over the last axis, without underflow for tiny vectors.
+
+    The plain ``sqrt(sum(v**2))`` returns 0 for vectors below ~1e-154, whose
+    squares underflow; those few are recomputed after scaling by their
+    largest component. (Rotation vectors and quaternion parts this small
+    are legitimate: exp and log must keep their direction.)
+    """
+    n = np.sqrt(np.einsum("...i,...i->...", v, v))
+    tiny = n < 1e-150
+    if tiny.any():
+        scale = np.abs(v).max(axis=-1)
+        ok = tiny & (scale > 0)
+        if ok.any():
+            s = np.where(ok, scale, 1.0)[..., None]
+            scaled = np.sqrt(np.einsum("...i,...i->...", v / s, v / s)) * s[..., 0]
+            n = np.where(ok, scaled, n)
+    return n
+
+
 def rotation_atol(x) -> float:
     """Tolerance for accepting ``x`` as a rotation matrix.
 

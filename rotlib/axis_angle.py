@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import as_array, as_rotation_matrix
+from ._validation import as_array, as_rotation_matrix, norm
 from .quaternion import _from_matrix_unchecked, _to_axis_angle_unit, _to_rotvec_unit
 
 __all__ = ["to_matrix", "from_matrix", "exp", "log"]
@@ -45,7 +45,7 @@ def _unit_axis(axis, angle):
     """Validate (axis, angle); return the unit axis and the float64 angle."""
     k = as_array(axis, "axis", (3,))
     theta = as_array(angle, "angle")
-    n = np.sqrt(np.einsum("...i,...i->...", k, k))
+    n = norm(k)
     zero = n == 0
     if zero.any():
         if (np.broadcast_to(zero, np.broadcast_shapes(zero.shape, theta.shape))
@@ -157,7 +157,7 @@ def exp(rotvec) -> np.ndarray:
            [ 0.,  0.,  1.]])
     """
     v = as_array(rotvec, "rotvec", (3,))
-    theta = np.sqrt(np.einsum("...i,...i->...", v, v))
+    theta = norm(v)
     half = np.sinc(theta / (2.0 * np.pi))
     return _rotation_from(np.cos(theta), np.sinc(theta / np.pi), 0.5 * half * half, v)
 

@@ -131,8 +131,12 @@ def to_matrix(angles, seq: str, degrees: bool = False) -> np.ndarray:
 
 
 def _wrap(x: np.ndarray) -> np.ndarray:
-    """Wrap angles to (-pi, pi]."""
-    return np.pi - np.remainder(np.pi - x, 2.0 * np.pi)
+    """Wrap angles in [-2 pi, 2 pi] to (-pi, pi], leaving those in range untouched.
+
+    A single conditional shift by 2 pi is exact where it matters; the usual
+    ``remainder`` formula moves angles near -pi by a few ulps.
+    """
+    return np.where(x > np.pi, x - 2.0 * np.pi, np.where(x <= -np.pi, x + 2.0 * np.pi, x))
 
 
 def _from_quaternion(q: np.ndarray, axes, intrinsic: bool):

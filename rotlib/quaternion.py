@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import as_array, as_quaternion, as_rotation_matrix
+from ._validation import as_array, as_quaternion, as_rotation_matrix, norm
 
 __all__ = [
     "identity",
@@ -135,7 +135,7 @@ def _rotate_unit(q: np.ndarray, v: np.ndarray) -> np.ndarray:
 def _to_axis_angle_unit(q: np.ndarray):
     q = np.where(q[..., :1] < 0, -q, q)
     v = q[..., 1:]
-    s = np.sqrt(np.einsum("...i,...i->...", v, v))
+    s = norm(v)
     angle = 2.0 * np.arctan2(s, q[..., 0])
     safe = s > 0
     axis = np.where(safe[..., None], v / np.where(safe, s, 1.0)[..., None], [1.0, 0.0, 0.0])
@@ -150,16 +150,17 @@ def _half_angle_ratio(theta: np.ndarray) -> np.ndarray:
 def _to_rotvec_unit(q: np.ndarray) -> np.ndarray:
     q = np.where((q[..., :1] < 0), -q, q)
     v = q[..., 1:]
-    s = np.sqrt(np.einsum("...i,...i->...", v, v))
+    s = norm(v)
     w = q[..., 0]
     angle = 2.0 * np.arctan2(s, w)
-    # angle / s -> 2 / w as s -> 0 (w -> 1), with no 0 / 0.
-    ratio = np.where(s > 0, angle / np.where(s > 0, s, 1.0), 2.0 / np.where(w > 0, w, 1.0))
+    # angle / s -> 2 / w as s -> 0 (then w = 1), with no 0 / 0.
+    safe = s > 0
+    ratio = np.where(safe, angle / np.where(safe, s, 1.0), 2.0 / np.where(safe, 1.0, w))
     return v * ratio[..., None]
 
 
 def _from_rotvec(v: np.ndarray) -> np.ndarray:
-    theta = np.sqrt(np.einsum("...i,...i->...", v, v))
+    theta = norm(v)
     q = np.empty(v.shape[:-1] + (4,))
     q[..., 0] = np.cos(0.5 * theta)
     q[..., 1:] = v * _half_angle_ratio(theta)[..., None]
@@ -558,4 +559,4 @@ def angle_between(p, q) -> np.ndarray:
     q = as_quaternion(q, "q")
     d = np.einsum("...i,...i->...", p, q)
     q = np.where((d < 0)[..., None], -q, q)
-    return 4.0 * np.arctan2(np.linalg.norm(p - q, axis=-1), np.linalg.norm(p + q, axis=-1))
+    return 4.0 * np.arctan2(norm(p - q), norm(p + q))

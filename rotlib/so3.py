@@ -289,7 +289,7 @@ def check_rotation_matrix(R, atol: float = 1e-9, name: str = "R") -> np.ndarray:
         ...
     ValueError: R has determinant -1: a reflection, not a rotation
     """
-    return as_rotation_matrix(R, name, atol)
+    return as_rotation_matrix(R, name, atol).copy()
 
 
 def orthonormalize(R, method: str = "svd") -> np.ndarray:
