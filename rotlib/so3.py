@@ -315,7 +315,7 @@ def orthonormalize(R, method: str = "svd") -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 3, 3)
-        Rotation matrices (orthogonal to ~1e-16, determinant +1).
+        Rotation matrices (orthogonal to rounding, below 1e-15; determinant +1).
 
     Raises
     ------
@@ -340,7 +340,10 @@ def orthonormalize(R, method: str = "svd") -> np.ndarray:
         d = np.where(d == 0, 1.0, d)
         U = U.copy()
         U[..., :, 2] *= d[..., None]
-        return np.matmul(U, Vt)
+        Q = np.matmul(U, Vt)
+        # LAPACK's factors are orthogonal to a few ulps only (~4e-15 here); one
+        # Newton-Schulz step, Q <- Q (3 I - Q^T Q) / 2, brings that to ~1e-16.
+        return 1.5 * Q - 0.5 * np.matmul(Q, np.matmul(np.swapaxes(Q, -1, -2), Q))
     x = R[..., :, 0]
     y = R[..., :, 1]
     nx = np.linalg.norm(x, axis=-1)
