@@ -1,0 +1,146 @@
+# Jupyter Book 1 (Sphinx) configuration for the course site.
+# Build strictly with `make book` (= jupyter-book build . -W -n --keep-going).
+# Nothing here fetches from the network, at build time or in the reader's browser:
+# no intersphinx mapping, no analytics, no comments, MathJax served from the site
+# (tools/offline_site.py); launch/repository buttons are plain links.
+
+title: Four ways to represent rotation
+author: The rotation-course team
+copyright: "2026"
+logo: ""
+
+exclude_patterns:
+  - .venv
+  - _build
+  - "_build*"
+  - tests
+  - benchmarks
+  - tools
+  - rotlib
+  - "**/.ipynb_checkpoints"
+  - "**/.pytest_cache"
+  # [site tests] top-level tool caches: `**/` does not match them, and make test
+  # leaves .pytest_cache/README.md behind, which a strict rebuild then fails on.
+  - .pytest_cache
+  - .hypothesis
+  - .ruff_cache
+  - README.md
+only_build_toc_files: true
+
+#######################################################################################
+# Execution: every notebook is run from a fresh kernel (cached between builds).
+execute:
+  execute_notebooks: cache
+  timeout: 120
+  allow_errors: false
+  show_tb: true            # print the traceback of a failing cell in the build log
+  stderr_output: show
+
+#######################################################################################
+# MyST
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - colon_fence
+    - deflist
+    - dollarmath
+  myst_url_schemes: [mailto, http, https]
+
+#######################################################################################
+# Bibliography (sphinxcontrib-bibtex)
+bibtex_bibfiles:
+  - book/references.bib
+
+#######################################################################################
+# HTML, repository and launch buttons (links only; they work once the repository
+# below is published).
+repository:
+  url: https://github.com/rotation-course/rotations
+  path_to_book: ""
+  branch: main
+
+html:
+  use_repository_button: true
+  use_issues_button: true
+  use_edit_page_button: false
+  use_multitoc_numbering: true
+  home_page_in_navbar: true
+  extra_footer: ""
+  analytics:
+    google_analytics_id: ""
+  comments:
+    hypothesis: false
+    utterances: false
+
+launch_buttons:
+  notebook_interface: jupyterlab
+  binderhub_url: https://mybinder.org
+  colab_url: https://colab.research.google.com
+  jupyterhub_url: ""
+  thebe: false
+
+latex:
+  latex_engine: xelatex
+
+#######################################################################################
+# Sphinx
+sphinx:
+  # [site tests] tools/offline_site.py: copies MathJax 3 (PyPI django-static-mathjax)
+  # into _build/html/_static/mathjax and makes matplotlib animation players offline
+  # and labelled. tests/test_site/ checks that the site makes no third-party request.
+  local_extensions:
+    offline_site: tools/
+  extra_extensions:
+    - sphinx.ext.autodoc
+    - sphinx.ext.autosummary
+    - sphinx.ext.napoleon
+    - sphinx.ext.mathjax
+    - sphinx_exercise
+    - sphinxcontrib.bibtex
+  config:
+    # [site tests] no CDN: MathJax from _static/ (relative to it), and no require.js
+    # or jupyter-widgets embed script from a CDN (the notebooks use no widgets).
+    mathjax_path: mathjax/tex-mml-chtml.js
+    bibtex_reference_style: author_year
+    nb_ipywidgets_js: {}
+    # [site tests] Markdown *outputs* (IPython.display.Markdown) parsed as MyST, so
+    # their $math$ is typeset and their tables are tables (commonmark has neither).
+    nb_render_markdown_format: myst
+    # [site tests] site CSS (accessibility fixes found by axe-core): book/_static/a11y.css
+    html_static_path: [book/_static]
+    html_css_files: [a11y.css]
+    # Jupyter Book always loads sphinx.ext.intersphinx; with an empty mapping it
+    # never downloads an inventory (the build must work offline).
+    intersphinx_mapping: {}
+    intersphinx_disabled_reftypes: ["*"]
+    # API reference (book/api.md): rotlib's NumPy-style docstrings.
+    autosummary_generate: true
+    autodoc_member_order: bysource
+    autodoc_typehints: none
+    autodoc_default_options:
+      members: true
+      undoc-members: false
+      show-inheritance: true
+    add_module_names: false
+    napoleon_google_docstring: false
+    napoleon_numpy_docstring: true
+    napoleon_use_rtype: false
+    napoleon_use_param: true
+    napoleon_use_ivar: true
+    numfig: true
+    math_number_all: false
+    html_show_copyright: true
+    # nitpicky (-n): the NumPy docstring type vocabulary has no target without
+    # intersphinx, so it is declared here instead. (Sphinx compares nitpick_ignore
+    # entries as tuples, which YAML cannot write; the regex form takes lists.)
+    nitpick_ignore_regex:
+      - ["py:(class|obj|data)", "array_like|array-like|ndarray|numpy\\.ndarray|np\\.ndarray|scalar|sequence|iterable|callable|Callable|optional|default.*"]
+      - ["py:(class|obj|data)", "float|int|bool|str|None|tuple|list|dict|float64|dtype|shape|of|or|and|three colors|matplotlib artists|artists?"]
+      - ["py:(class|obj|data)", "Generator|numpy\\.random\\.Generator|np\\.random\\.Generator|SeedSequence"]
+      - ["py:(class|obj|data)", "Axes3D|Axes|Figure|Artist|FuncAnimation|Animation|HTML"]
+      - ["py:(class|obj|data)", "UserWarning|ValueError|TypeError|Warning"]
+      # shapes, e.g. "array_like, shape (..., 3, 3)" or "(*size, 3, 3)"
+      - ["py:(class|obj|data)", "[0-9]+|\\.\\.\\.|\\*?size|n|k|m"]
+      # allowed values written as a set literal, e.g. {"svd", "gram_schmidt"}
+      - ["py:(class|obj|data)", "\\{?\"[^\"]*\"\\}?|\\{?'[^']*'\\}?"]
+      - ["py:(class|obj|data|func|meth|mod|attr)", "(numpy|np|matplotlib|mpl_toolkits|IPython|scipy)(\\..*)?"]

@@ -1,0 +1,22 @@
+# Table of contents (jb-book format). To add a chapter, append a `- file:` line
+# to the "Course" part, in order (notebooks/NN_slug, without the extension).
+format: jb-book
+root: book/index
+parts:
+  - caption: Course
+    chapters:
+      - file: notebooks/01_so3
+      - file: notebooks/02_euler_angles
+      - file: notebooks/03_gimbal_lock
+      - file: notebooks/04_axis_angle
+      - file: notebooks/05_differencing
+      - file: notebooks/06_matrices_in_practice
+      - file: notebooks/07_quaternions
+      - file: notebooks/08_interpolation
+      - file: notebooks/09_numerics
+  - caption: Reference
+    chapters:
+      - file: book/conventions
+      - file: book/instructors
+      - file: book/api
+      - file: book/references
