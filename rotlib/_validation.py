@@ -70,6 +70,22 @@ def norm(v: np.ndarray) -> np.ndarray:
     return n
 
 
+def unit(v: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """``v / n`` for vectors with norms ``n > 0``, exact for tiny and subnormal ``v``.
+
+    Subnormal numbers carry fewer significant bits, so tiny vectors are first
+    scaled by a power of two (exactly) into the normal range.
+    """
+    out = v / n[..., None]
+    tiny = n < 1e-150
+    if tiny.any():
+        vt = v[tiny]
+        _, e = np.frexp(np.abs(vt).max(axis=-1))
+        vs = np.ldexp(vt, -e[:, None])
+        out[tiny] = vs / norm(vs)[:, None]
+    return out
+
+
 def rotation_atol(x) -> float:
     """Tolerance for accepting ``x`` as a rotation matrix.
 

@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import as_array, as_rotation_matrix, norm
+from ._validation import as_array, as_rotation_matrix, norm, unit
 from .quaternion import _from_matrix_unchecked, _to_axis_angle_unit, _to_rotvec_unit
 
 __all__ = ["to_matrix", "from_matrix", "exp", "log"]
@@ -53,7 +53,7 @@ def _unit_axis(axis, angle):
             raise ValueError("axis is a zero vector while angle is non-zero: no rotation axis")
         k = np.where(zero[..., None], [1.0, 0.0, 0.0], k)
         n = np.where(zero, 1.0, n)
-    return k / n[..., None], theta
+    return unit(k, n), theta
 
 
 def _rotation_from(cos, sin_coeff, outer_coeff, v):

@@ -52,7 +52,7 @@ _TAIT_BRYAN = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
 SEQUENCES: tuple[str, ...] = (
     _PROPER + _TAIT_BRYAN + tuple(s.lower() for s in _PROPER + _TAIT_BRYAN)
 )
-"""All 24 accepted sequences: 12 intrinsic (uppercase), 12 extrinsic (lowercase)."""
+"""The 24 accepted sequences, 12 intrinsic (uppercase) then 12 extrinsic (lowercase)."""
 
 _AXIS = {"x": 0, "y": 1, "z": 2}
 

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import as_array, as_quaternion, as_rotation_matrix, norm
+from ._validation import as_array, as_quaternion, as_rotation_matrix, norm, unit
 
 __all__ = [
     "identity",
@@ -138,7 +138,7 @@ def _to_axis_angle_unit(q: np.ndarray):
     s = norm(v)
     angle = 2.0 * np.arctan2(s, q[..., 0])
     safe = s > 0
-    axis = np.where(safe[..., None], v / np.where(safe, s, 1.0)[..., None], [1.0, 0.0, 0.0])
+    axis = np.where(safe[..., None], unit(v, np.where(safe, s, 1.0)), [1.0, 0.0, 0.0])
     return axis, angle
 
 
