@@ -159,3 +159,13 @@ def test_tagging_errors_are_clear():
     nb.cells = _exercise_cells("ex-a", "def f():\n    return 1\n", "assert f() == 1\n")[:2]
     with pytest.raises(ex.ExerciseError, match="ex-a needs one solution and one check"):
         ex.find_exercises(nb)
+
+
+@pytest.mark.parametrize("nb_path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_chapter_links_its_student_notebook(nb_path):
+    """Each chapter page offers its student version for download (built by `make student`)."""
+    nb = nbformat.read(nb_path, as_version=4)
+    target = f"<../_build/student/{nb_path.name}>`"
+    assert any(
+        c.cell_type == "markdown" and "{download}`" in c.source and target in c.source for c in nb.cells
+    ), f"{nb_path.name}: no {{download}} link to its student version {target}"
