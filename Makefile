@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: book test lint venv clean student bench accuracy
+.PHONY: book test lint venv clean student bench accuracy site-test
 
 venv: $(STAMP)
 
@@ -28,10 +28,25 @@ student: $(STAMP)
 book: $(STAMP) student
 	$(BIN)/jupyter-book build . -W -n --keep-going
 
-## Run every test: unit, property, oracle and doctests, and every notebook (nbmake).
-test: $(STAMP)
+## Run every test: unit, property, oracle and doctests, every notebook (nbmake), and
+## the built site (tests/test_site: no external asset, internal links and anchors, then
+## every page in headless Chromium, offline, with axe-core). So it builds the book first
+## (strict, as `make book`; the notebook cache makes a rebuild cheap).
+test: $(STAMP) book
 	$(BIN)/ruff check rotlib tests tools benchmarks
 	$(BIN)/python -m pytest -n 2 --dist loadgroup tests rotlib notebooks --nbmake --nbmake-timeout=300
+
+## Speed of rotlib against SciPy (N = 1 and N = 10**6, same data, same run). Not part of test.
+bench: $(STAMP)
+	$(BIN)/python benchmarks/bench_rotlib.py
+
+## Worst-case errors on adversarial inputs against mpmath references, rotlib and SciPy.
+accuracy: $(STAMP)
+	$(BIN)/python benchmarks/accuracy.py
+
+## Only the site tests, against the existing _build/html (after `make book`).
+site-test: $(STAMP)
+	$(BIN)/python -m pytest -n 2 tests/test_site
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
