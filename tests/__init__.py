@@ -1,1 +1,1 @@
-"""rotlib test suite (a package, so that tests/conftest.py and tests/browser/conftest.py do not clash)."""
+"""rotlib test suite (a package, so that tests/conftest.py and tests/test_site/conftest.py do not clash)."""

@@ -2,7 +2,7 @@
 
 Everything here that computes an *expected* value is written independently of
 rotlib (explicit matrices, closed forms), so a test never checks rotlib against
-itself. (A module of its own, not conftest.py: tests/browser has a conftest.py
+itself. (A module of its own, not conftest.py: tests/test_site has a conftest.py
 too, and ``from conftest import ...`` would be ambiguous.)
 """
 
