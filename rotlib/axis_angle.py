@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import as_array, as_rotation_matrix, norm, unit
+from ._validation import as_array, as_rotation_matrix, blockwise, norm, unit
 from .quaternion import _from_matrix_unchecked, _to_axis_angle_unit, _to_rotvec_unit
 
 __all__ = ["to_matrix", "from_matrix", "exp", "log"]
@@ -130,10 +130,11 @@ def exp(rotvec) -> np.ndarray:
          + \frac{1 - \cos\theta}{\theta^2} \boldsymbol\omega\boldsymbol\omega^\top,
        \qquad \theta = \lVert\boldsymbol\omega\rVert
 
-    Both coefficients are evaluated as ``sinc`` functions,
-    :math:`\sin\theta/\theta = \operatorname{sinc}(\theta/\pi)` and
-    :math:`(1-\cos\theta)/\theta^2 = \tfrac12\operatorname{sinc}^2(\theta/2\pi)`,
-    which are exact at and near :math:`\theta = 0`.
+    The two coefficients come from the half angle: with :math:`s, c =
+    \sin\frac{\theta}{2}, \cos\frac{\theta}{2}` and :math:`h = s/\theta`
+    (:math:`\tfrac12` at :math:`\theta = 0`), :math:`\sin\theta/\theta = 2ch`
+    and :math:`(1-\cos\theta)/\theta^2 = 2h^2`, exact at and near
+    :math:`\theta = 0`, with no cancellation.
 
     Parameters
     ----------
@@ -156,10 +157,19 @@ def exp(rotvec) -> np.ndarray:
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
-    v = as_array(rotvec, "rotvec", (3,))
+    return blockwise(_exp, [as_array(rotvec, "rotvec", (3,))], [1], (3, 3))
+
+
+def _exp(v: np.ndarray) -> np.ndarray:
+    # Half-angle form: s, c = sin, cos(theta/2) and h = s / theta (1/2 at 0) give
+    # sin(theta)/theta = 2 c h and (1 - cos theta)/theta^2 = 2 h^2, with no
+    # cancellation at small angles. cos(theta) itself is evaluated directly:
+    # 1 - 2 s^2 would cost an ulp of 1 where cos(theta) is near 0.
     theta = norm(v)
-    half = np.sinc(theta / (2.0 * np.pi))
-    return _rotation_from(np.cos(theta), np.sinc(theta / np.pi), 0.5 * half * half, v)
+    half = 0.5 * theta
+    s, c = np.sin(half), np.cos(half)
+    h = np.divide(s, theta, out=np.full_like(s, 0.5), where=theta > 0)
+    return _rotation_from(np.cos(theta), 2.0 * c * h, 2.0 * h * h, v)
 
 
 def log(R) -> np.ndarray:
@@ -195,7 +205,8 @@ def log(R) -> np.ndarray:
     >>> float(np.linalg.norm(w)), bool(np.allclose(abs(w / np.pi), abs(k)))
     (3.141592653589793, True)
     """
-    return _to_rotvec_unit(_from_matrix_unchecked(as_rotation_matrix(R, "R")))
+    R = as_rotation_matrix(R, "R")
+    return blockwise(lambda b: _to_rotvec_unit(_from_matrix_unchecked(b)), [R], [2], (3,))
 
 
 def from_matrix(R):
@@ -232,4 +243,6 @@ def from_matrix(R):
     >>> axis, float(angle)
     (array([1., 0., 0.]), 0.0)
     """
-    return _to_axis_angle_unit(_from_matrix_unchecked(as_rotation_matrix(R, "R")))
+    R = as_rotation_matrix(R, "R")
+    kernel = lambda b: _to_axis_angle_unit(_from_matrix_unchecked(b))  # noqa: E731
+    return blockwise(kernel, [R], [2], [(3,), ()])

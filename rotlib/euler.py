@@ -36,7 +36,7 @@ import warnings
 
 import numpy as np
 
-from ._validation import as_array, as_rotation_matrix
+from ._validation import as_array, as_rotation_matrix, blockwise
 from .quaternion import _from_matrix_unchecked, _multiply, _to_matrix_unit
 from .so3 import _elementary
 
@@ -127,7 +127,8 @@ def to_matrix(angles, seq: str, degrees: bool = False) -> np.ndarray:
     a = as_array(angles, "angles", (3,))
     if degrees:
         a = np.deg2rad(a)
-    return _to_matrix_unit(_to_quaternion(a, axes, intrinsic))
+    kernel = lambda b: _to_matrix_unit(_to_quaternion(b, axes, intrinsic))  # noqa: E731
+    return blockwise(kernel, [a], [1], (3, 3))
 
 
 def _wrap(x: np.ndarray) -> np.ndarray:
@@ -244,8 +245,9 @@ def from_matrix(R, seq: str, degrees: bool = False) -> np.ndarray:
     (array([0.        , 1.57079633, 0.        ]), 'GimbalLockWarning')
     """
     axes, intrinsic = _parse(seq)
-    q = _from_matrix_unchecked(as_rotation_matrix(R, "R"))
-    angles, locked = _from_quaternion(q, axes, intrinsic)
+    R = as_rotation_matrix(R, "R")
+    kernel = lambda b: _from_quaternion(_from_matrix_unchecked(b), axes, intrinsic)  # noqa: E731
+    angles, locked = blockwise(kernel, [R], [2], [(3,), ()])
     if locked.any():
         warnings.warn(
             f"gimbal lock in {int(locked.sum())} of {locked.size} matrices: the "

@@ -31,7 +31,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import as_array, as_quaternion, as_rotation_matrix, norm, unit
+from ._validation import (
+    as_array,
+    as_quaternion,
+    as_rotation_matrix,
+    blockwise,
+    norm,
+    unit,
+    unit_quaternion,
+)
 
 __all__ = [
     "identity",
@@ -94,42 +102,54 @@ def _to_matrix_unit(q: np.ndarray) -> np.ndarray:
     return R
 
 
+# K = 4 q q^T is linear in R: entry (i, j) of K is values[..., _K_INDEX[i, j]] below.
+_K_INDEX = np.array([[0, 4, 5, 6], [4, 1, 7, 8], [5, 7, 2, 9], [6, 8, 9, 3]])
+
+
 def _from_matrix_unchecked(R: np.ndarray) -> np.ndarray:
-    """Largest-component (Shepperd) conversion; returns canonical unit quaternions."""
-    batch = R.shape[:-2]
-    Rf = R.reshape(-1, 3, 3)
-    n = Rf.shape[0]
-    d0, d1, d2 = Rf[:, 0, 0], Rf[:, 1, 1], Rf[:, 2, 2]
+    """Largest-component (Shepperd) conversion; returns canonical unit quaternions.
+
+    The four squares 4w^2 = 1 + tr, 4x^2 = 1 - tr + 2 R_00, ... are the
+    diagonal of K = 4 q q^T, whose off-diagonal entries are sums and
+    differences of R's off-diagonal entries. The row of K at its largest
+    diagonal entry is proportional to q with the largest possible pivot:
+    every component keeps full precision.
+    """
+    d0, d1, d2 = R[..., 0, 0], R[..., 1, 1], R[..., 2, 2]
     tr = d0 + d1 + d2
-    choice = np.stack([tr, d0, d1, d2], axis=-1).argmax(axis=-1)
-    q = np.empty((n, 4))
-    # Branch w: 4 w^2 = 1 + tr is the largest of the four squares.
-    m = choice == 0
-    if m.any():
-        Rm = Rf[m]
-        q[m, 0] = 1.0 + tr[m]
-        q[m, 1] = Rm[:, 2, 1] - Rm[:, 1, 2]
-        q[m, 2] = Rm[:, 0, 2] - Rm[:, 2, 0]
-        q[m, 3] = Rm[:, 1, 0] - Rm[:, 0, 1]
-    # Branches x, y, z: 4 q_i^2 = 1 - tr + 2 R_ii is the largest.
-    for i in (0, 1, 2):
-        m = choice == i + 1
-        if not m.any():
-            continue
-        j, k = (i + 1) % 3, (i + 2) % 3
-        Rm = Rf[m]
-        q[m, 1 + i] = 1.0 - tr[m] + 2.0 * Rm[:, i, i]
-        q[m, 1 + j] = Rm[:, j, i] + Rm[:, i, j]
-        q[m, 1 + k] = Rm[:, k, i] + Rm[:, i, k]
-        q[m, 0] = Rm[:, k, j] - Rm[:, j, k]
-    q /= np.sqrt(np.einsum("ij,ij->i", q, q))[:, None]
-    return _canonical_unit(q).reshape(batch + (4,))
+    m = 1.0 - tr
+    values = np.stack(
+        [
+            1.0 + tr,
+            m + 2.0 * d0,
+            m + 2.0 * d1,
+            m + 2.0 * d2,
+            R[..., 2, 1] - R[..., 1, 2],
+            R[..., 0, 2] - R[..., 2, 0],
+            R[..., 1, 0] - R[..., 0, 1],
+            R[..., 1, 0] + R[..., 0, 1],
+            R[..., 2, 0] + R[..., 0, 2],
+            R[..., 2, 1] + R[..., 1, 2],
+        ],
+        axis=-1,
+    )
+    pivot = values[..., :4].argmax(axis=-1)
+    q = np.take_along_axis(values, _K_INDEX[pivot], axis=-1)
+    q /= np.sqrt(np.einsum("...i,...i->...", q, q))[..., None]
+    return _canonical_unit(q)
 
 
 def _rotate_unit(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    u = q[..., 1:]
-    t = 2.0 * np.cross(u, v)
-    return v + q[..., :1] * t + np.cross(u, t)
+    w, ux, uy, uz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
+    tx = 2.0 * (uy * vz - uz * vy)  # t = 2 u x v
+    ty = 2.0 * (uz * vx - ux * vz)
+    tz = 2.0 * (ux * vy - uy * vx)
+    out = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,))
+    out[..., 0] = vx + w * tx + (uy * tz - uz * ty)  # v + w t + u x t
+    out[..., 1] = vy + w * ty + (uz * tx - ux * tz)
+    out[..., 2] = vz + w * tz + (ux * ty - uy * tx)
+    return out
 
 
 def _to_axis_angle_unit(q: np.ndarray):
@@ -350,7 +370,9 @@ def rotate(q, v) -> np.ndarray:
     >>> np.round(rl.quaternion.rotate(q, [0.0, 0.0, 1.0]), 12) + 0.0
     array([1., 0., 0.])
     """
-    return _rotate_unit(as_quaternion(q, "q"), as_array(v, "v", (3,)))
+    q = as_array(q, "q", (4,))
+    v = as_array(v, "v", (3,))
+    return blockwise(lambda qb, vb: _rotate_unit(unit_quaternion(qb, "q"), vb), [q, v], [1, 1], (3,))
 
 
 def from_axis_angle(axis, angle) -> np.ndarray:
@@ -494,7 +516,7 @@ def from_matrix(R) -> np.ndarray:
     >>> rl.quaternion.from_matrix(np.diag([1.0, -1.0, -1.0]))  # pi about x
     array([0., 1., 0., 0.])
     """
-    return _from_matrix_unchecked(as_rotation_matrix(R, "R"))
+    return blockwise(_from_matrix_unchecked, [as_rotation_matrix(R, "R")], [2], (4,))
 
 
 def to_matrix(q) -> np.ndarray:
@@ -524,7 +546,8 @@ def to_matrix(q) -> np.ndarray:
            [ 0., -1.,  0.],
            [ 0.,  0.,  1.]])
     """
-    return _to_matrix_unit(as_quaternion(q, "q"))
+    q = as_array(q, "q", (4,))
+    return blockwise(lambda b: _to_matrix_unit(unit_quaternion(b, "q")), [q], [1], (3, 3))
 
 
 def angle_between(p, q) -> np.ndarray:
