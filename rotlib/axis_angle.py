@@ -130,11 +130,12 @@ def exp(rotvec) -> np.ndarray:
          + \frac{1 - \cos\theta}{\theta^2} \boldsymbol\omega\boldsymbol\omega^\top,
        \qquad \theta = \lVert\boldsymbol\omega\rVert
 
-    The two coefficients come from the half angle: with :math:`s, c =
+    All three coefficients come from the half angle: with :math:`s, c =
     \sin\frac{\theta}{2}, \cos\frac{\theta}{2}` and :math:`h = s/\theta`
-    (:math:`\tfrac12` at :math:`\theta = 0`), :math:`\sin\theta/\theta = 2ch`
-    and :math:`(1-\cos\theta)/\theta^2 = 2h^2`, exact at and near
-    :math:`\theta = 0`, with no cancellation.
+    (:math:`\tfrac12` at :math:`\theta = 0`), :math:`\sin\theta/\theta = 2ch`,
+    :math:`(1-\cos\theta)/\theta^2 = 2h^2` and :math:`\cos\theta = (c-s)(c+s)`:
+    two sines and cosines instead of three, exact at and near :math:`\theta = 0`,
+    with no cancellation, and within an ulp everywhere.
 
     Parameters
     ----------
@@ -162,14 +163,15 @@ def exp(rotvec) -> np.ndarray:
 
 def _exp(v: np.ndarray) -> np.ndarray:
     # Half-angle form: s, c = sin, cos(theta/2) and h = s / theta (1/2 at 0) give
-    # sin(theta)/theta = 2 c h and (1 - cos theta)/theta^2 = 2 h^2, with no
-    # cancellation at small angles. cos(theta) itself is evaluated directly:
-    # 1 - 2 s^2 would cost an ulp of 1 where cos(theta) is near 0.
+    # sin(theta)/theta = 2 c h, (1 - cos theta)/theta^2 = 2 h^2 and
+    # cos theta = (c - s)(c + s): two transcendental calls instead of three, no
+    # cancellation at small angles, and cos theta within 1 ulp of 1 everywhere
+    # (1 - 2 s^2 would lose a little more where cos theta is near 0).
     theta = norm(v)
     half = 0.5 * theta
     s, c = np.sin(half), np.cos(half)
     h = np.divide(s, theta, out=np.full_like(s, 0.5), where=theta > 0)
-    return _rotation_from(np.cos(theta), 2.0 * c * h, 2.0 * h * h, v)
+    return _rotation_from((c - s) * (c + s), 2.0 * c * h, 2.0 * h * h, v)
 
 
 def log(R) -> np.ndarray:

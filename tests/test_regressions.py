@@ -314,8 +314,9 @@ def test_slides_17_18_differencing_rotations():
     k2 = np.array([0, PI / 2, 0])
     assert np.degrees(np.linalg.norm(k1 - k2)) == pytest.approx(127.28, abs=5e-3)
     R1, R2 = aa.exp(k1), aa.exp(k2)
-    np.testing.assert_allclose(R1, so3.rot_x(PI / 2), atol=1e-16)
-    np.testing.assert_allclose(R2, so3.rot_y(PI / 2), atol=1e-16)
+    # exp and the elementary rotations evaluate cos(pi/2) differently: agree to an ulp of 1
+    np.testing.assert_allclose(R1, so3.rot_x(PI / 2), rtol=0, atol=2.3e-16)
+    np.testing.assert_allclose(R2, so3.rot_y(PI / 2), rtol=0, atol=2.3e-16)
     R = R1.T @ R2  # slide 18: R = R_B1^T R_B2
     np.testing.assert_allclose(R, [[0, 0, 1], [-1, 0, 0], [0, -1, 0]], atol=1e-15)
     assert so3.angle_between(R1, R2) == pytest.approx(2 * PI / 3, abs=1e-15)
