@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from . import _single
+
 __all__ = ["as_array", "as_rotation_matrix", "as_quaternion", "rotation_atol"]
 
 _TAILS = {1: "(...)", 3: "(..., 3)", 4: "(..., 4)", 33: "(..., 3, 3)"}
@@ -172,11 +174,27 @@ def as_rotation_matrix(R, name: str = "R", atol: float | None = None) -> np.ndar
     return arr
 
 
+def rotation_input(R, name: str = "R"):
+    """Validate rotation matrices: ``(nine floats, None)`` for one matrix, else ``(None, array)``.
+
+    A single matrix is checked in Python floats (see :mod:`rotlib._single`);
+    a batch, or a single matrix that fails that check, goes through
+    :func:`as_rotation_matrix`, which raises with the full diagnosis.
+    """
+    arr = as_array(R, name, (3, 3))
+    tol = rotation_atol(np.asarray(R))
+    if arr.ndim == 2:
+        r = arr.ravel().tolist()
+        if _single.is_rotation(r, tol):
+            return r, None
+    return None, as_rotation_matrix(arr, name, tol)
+
+
 BLOCK = 4096
 """Batch size of the blocks large inputs are processed in (see :func:`blockwise`)."""
 
 
-def blockwise(kernel, arrays, tails, out_tails):
+def blockwise(kernel, arrays, tails, out_tails, write_out: bool = False):
     """Apply ``kernel`` to a large batch block by block, so temporaries stay in cache.
 
     The kernels are vectorized NumPy over their block; the Python loop runs
@@ -195,11 +213,14 @@ def blockwise(kernel, arrays, tails, out_tails):
         Number of trailing (non-batch) dimensions of each input.
     out_tails : tuple of int, or list of tuples
         Trailing shape of the output(s).
+    write_out : bool
+        Call ``kernel(*blocks, out)`` so that it writes its (single) result
+        straight into the output block, with no temporary to copy.
     """
     batch = np.broadcast_shapes(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
     n = math.prod(batch)
     if n <= BLOCK:
-        return kernel(*arrays)
+        return kernel(*arrays, None) if write_out else kernel(*arrays)
     flat = [
         np.broadcast_to(a, batch + a.shape[a.ndim - t :]).reshape((n,) + a.shape[a.ndim - t :])
         for a, t in zip(arrays, tails, strict=True)
@@ -207,6 +228,9 @@ def blockwise(kernel, arrays, tails, out_tails):
     multi = isinstance(out_tails, list)
     outs = [np.empty((n,) + tail) for tail in (out_tails if multi else [out_tails])]
     for s in range(0, n, BLOCK):
+        if write_out:
+            kernel(*(f[s : s + BLOCK] for f in flat), outs[0][s : s + BLOCK])
+            continue
         res = kernel(*(f[s : s + BLOCK] for f in flat))
         for o, r in zip(outs, res if multi else (res,), strict=True):
             o[s : s + BLOCK] = r

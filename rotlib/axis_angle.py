@@ -35,8 +35,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import as_array, as_rotation_matrix, blockwise, norm, unit
-from .quaternion import _from_matrix_unchecked, _to_axis_angle_unit, _to_rotvec_unit
+from . import _single
+from ._validation import as_array, as_rotation_matrix, blockwise, norm, rotation_input, unit
+from .quaternion import (
+    _from_matrix_unchecked,
+    _from_rotvec,
+    _to_axis_angle_unit,
+    _to_matrix_unit,
+    _to_rotvec_unit,
+)
 
 __all__ = ["to_matrix", "from_matrix", "exp", "log"]
 
@@ -130,12 +137,11 @@ def exp(rotvec) -> np.ndarray:
          + \frac{1 - \cos\theta}{\theta^2} \boldsymbol\omega\boldsymbol\omega^\top,
        \qquad \theta = \lVert\boldsymbol\omega\rVert
 
-    All three coefficients come from the half angle: with :math:`s, c =
-    \sin\frac{\theta}{2}, \cos\frac{\theta}{2}` and :math:`h = s/\theta`
-    (:math:`\tfrac12` at :math:`\theta = 0`), :math:`\sin\theta/\theta = 2ch`,
-    :math:`(1-\cos\theta)/\theta^2 = 2h^2` and :math:`\cos\theta = (c-s)(c+s)`:
-    two sines and cosines instead of three, exact at and near :math:`\theta = 0`,
-    with no cancellation, and within an ulp everywhere.
+    Evaluated through the unit quaternion
+    :math:`(\cos\frac{\theta}{2}, \boldsymbol\omega\,\sin\frac{\theta}{2}/\theta)`
+    (:math:`\sin\frac{\theta}{2}/\theta = \tfrac12` at :math:`\theta = 0`):
+    two sines and cosines, no cancellation at small angles, and no division
+    by a small :math:`\theta` (or :math:`\theta^2`).
 
     Parameters
     ----------
@@ -158,20 +164,11 @@ def exp(rotvec) -> np.ndarray:
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
-    return blockwise(_exp, [as_array(rotvec, "rotvec", (3,))], [1], (3, 3))
-
-
-def _exp(v: np.ndarray) -> np.ndarray:
-    # Half-angle form: s, c = sin, cos(theta/2) and h = s / theta (1/2 at 0) give
-    # sin(theta)/theta = 2 c h, (1 - cos theta)/theta^2 = 2 h^2 and
-    # cos theta = (c - s)(c + s): two transcendental calls instead of three, no
-    # cancellation at small angles, and cos theta within 1 ulp of 1 everywhere
-    # (1 - 2 s^2 would lose a little more where cos theta is near 0).
-    theta = norm(v)
-    half = 0.5 * theta
-    s, c = np.sin(half), np.cos(half)
-    h = np.divide(s, theta, out=np.full_like(s, 0.5), where=theta > 0)
-    return _rotation_from((c - s) * (c + s), 2.0 * c * h, 2.0 * h * h, v)
+    v = as_array(rotvec, "rotvec", (3,))
+    if v.ndim == 1 and (q := _single.from_rotvec(*v.tolist())) is not None:
+        return _single.to_matrix(*q)
+    kernel = lambda b, out: _to_matrix_unit(_from_rotvec(b), out)  # noqa: E731
+    return blockwise(kernel, [v], [1], (3, 3), write_out=True)
 
 
 def log(R) -> np.ndarray:
@@ -207,7 +204,11 @@ def log(R) -> np.ndarray:
     >>> float(np.linalg.norm(w)), bool(np.allclose(abs(w / np.pi), abs(k)))
     (3.141592653589793, True)
     """
-    R = as_rotation_matrix(R, "R")
+    single, R = rotation_input(R, "R")
+    if single is not None and (w := _single.to_rotvec(_single.from_matrix(single))) is not None:
+        return np.array(w)
+    if R is None:
+        R = np.array(single).reshape(3, 3)
     return blockwise(lambda b: _to_rotvec_unit(_from_matrix_unchecked(b)), [R], [2], (3,))
 
 

@@ -36,7 +36,8 @@ import warnings
 
 import numpy as np
 
-from ._validation import as_array, as_rotation_matrix, blockwise
+from . import _single
+from ._validation import as_array, blockwise, rotation_input
 from .quaternion import _from_matrix_unchecked, _multiply, _to_matrix_unit
 from .so3 import _elementary
 
@@ -127,8 +128,10 @@ def to_matrix(angles, seq: str, degrees: bool = False) -> np.ndarray:
     a = as_array(angles, "angles", (3,))
     if degrees:
         a = np.deg2rad(a)
-    kernel = lambda b: _to_matrix_unit(_to_quaternion(b, axes, intrinsic))  # noqa: E731
-    return blockwise(kernel, [a], [1], (3, 3))
+    if a.ndim == 1:
+        return _single.to_matrix(*_single.euler_to_quaternion(a.tolist(), axes, intrinsic))
+    kernel = lambda b, out: _to_matrix_unit(_to_quaternion(b, axes, intrinsic), out)  # noqa: E731
+    return blockwise(kernel, [a], [1], (3, 3), write_out=True)
 
 
 def _wrap(x: np.ndarray) -> np.ndarray:
@@ -245,9 +248,14 @@ def from_matrix(R, seq: str, degrees: bool = False) -> np.ndarray:
     (array([0.        , 1.57079633, 0.        ]), 'GimbalLockWarning')
     """
     axes, intrinsic = _parse(seq)
-    R = as_rotation_matrix(R, "R")
-    kernel = lambda b: _from_quaternion(_from_matrix_unchecked(b), axes, intrinsic)  # noqa: E731
-    angles, locked = blockwise(kernel, [R], [2], [(3,), ()])
+    single, R = rotation_input(R, "R")
+    if single is not None:
+        q = _single.from_matrix(single)
+        angles, locked = _single.euler_from_quaternion(q, axes, intrinsic, _LOCK_TOL)
+        angles, locked = np.array(angles), np.array(locked)
+    else:
+        kernel = lambda b: _from_quaternion(_from_matrix_unchecked(b), axes, intrinsic)  # noqa: E731
+        angles, locked = blockwise(kernel, [R], [2], [(3,), ()])
     if locked.any():
         warnings.warn(
             f"gimbal lock in {int(locked.sum())} of {locked.size} matrices: the "

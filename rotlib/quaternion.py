@@ -31,12 +31,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _single
 from ._validation import (
     as_array,
     as_quaternion,
-    as_rotation_matrix,
     blockwise,
     norm,
+    rotation_input,
     unit,
     unit_quaternion,
 )
@@ -84,21 +85,24 @@ def _canonical_unit(q: np.ndarray) -> np.ndarray:
     return np.where((key < 0)[..., None], -q, q)
 
 
-def _to_matrix_unit(q: np.ndarray) -> np.ndarray:
+def _to_matrix_unit(q: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    xx, yy, zz = x * x, y * y, z * z
-    xy, xz, yz = x * y, x * z, y * z
-    wx, wy, wz = w * x, w * y, w * z
-    R = np.empty(q.shape[:-1] + (3, 3))
-    R[..., 0, 0] = 1.0 - 2.0 * (yy + zz)
-    R[..., 0, 1] = 2.0 * (xy - wz)
-    R[..., 0, 2] = 2.0 * (xz + wy)
-    R[..., 1, 0] = 2.0 * (xy + wz)
-    R[..., 1, 1] = 1.0 - 2.0 * (xx + zz)
-    R[..., 1, 2] = 2.0 * (yz - wx)
-    R[..., 2, 0] = 2.0 * (xz - wy)
-    R[..., 2, 1] = 2.0 * (yz + wx)
-    R[..., 2, 2] = 1.0 - 2.0 * (xx + yy)
+    # Doubling is exact, so x * (y + y) == 2 * (x * y) bit for bit: three
+    # additions replace nine multiplications by 2.
+    x2, y2, z2 = x + x, y + y, z + z
+    xx, yy, zz = x * x2, y * y2, z * z2
+    xy, xz, yz = x * y2, x * z2, y * z2
+    wx, wy, wz = w * x2, w * y2, w * z2
+    R = np.empty(q.shape[:-1] + (3, 3)) if out is None else out
+    R[..., 0, 0] = 1.0 - (yy + zz)
+    R[..., 0, 1] = xy - wz
+    R[..., 0, 2] = xz + wy
+    R[..., 1, 0] = xy + wz
+    R[..., 1, 1] = 1.0 - (xx + zz)
+    R[..., 1, 2] = yz - wx
+    R[..., 2, 0] = xz - wy
+    R[..., 2, 1] = yz + wx
+    R[..., 2, 2] = 1.0 - (xx + yy)
     return R
 
 
@@ -162,11 +166,6 @@ def _to_axis_angle_unit(q: np.ndarray):
     return axis, angle
 
 
-def _half_angle_ratio(theta: np.ndarray) -> np.ndarray:
-    """sin(theta/2) / theta, exact at and near 0."""
-    return 0.5 * np.sinc(theta / (2.0 * np.pi))
-
-
 def _to_rotvec_unit(q: np.ndarray) -> np.ndarray:
     q = np.where((q[..., :1] < 0), -q, q)
     v = q[..., 1:]
@@ -181,9 +180,14 @@ def _to_rotvec_unit(q: np.ndarray) -> np.ndarray:
 
 def _from_rotvec(v: np.ndarray) -> np.ndarray:
     theta = norm(v)
+    half = 0.5 * theta
     q = np.empty(v.shape[:-1] + (4,))
-    q[..., 0] = np.cos(0.5 * theta)
-    q[..., 1:] = v * _half_angle_ratio(theta)[..., None]
+    np.cos(half, out=q[..., 0])
+    # sin(theta/2) / theta, which is 1/2 at 0 and exact near it.
+    ratio = np.sin(half, out=np.empty(np.shape(theta)))
+    np.divide(ratio, theta, out=ratio, where=theta > 0)
+    ratio[theta == 0] = 0.5
+    np.multiply(v, ratio[..., None], out=q[..., 1:])
     return q
 
 
@@ -372,6 +376,8 @@ def rotate(q, v) -> np.ndarray:
     """
     q = as_array(q, "q", (4,))
     v = as_array(v, "v", (3,))
+    if q.ndim == 1 and v.ndim == 1 and (u := _single.unit_quaternion(q.tolist())) is not None:
+        return _single.rotate(u, v.tolist())
     return blockwise(lambda qb, vb: _rotate_unit(unit_quaternion(qb, "q"), vb), [q, v], [1, 1], (3,))
 
 
@@ -445,8 +451,9 @@ def to_axis_angle(q):
 def from_rotvec(rotvec) -> np.ndarray:
     r"""Quaternion of a rotation vector :math:`\boldsymbol\omega = \hat k\theta`.
 
-    Uses :math:`\sin(\theta/2)/\theta` in its exact ``sinc`` form, so tiny
-    vectors keep full relative precision.
+    :math:`\sin(\theta/2)/\theta` is evaluated as a quotient only where
+    :math:`\theta > 0` (it is :math:`\tfrac12` at 0), so tiny vectors keep
+    full relative precision.
 
     Parameters
     ----------
@@ -516,7 +523,10 @@ def from_matrix(R) -> np.ndarray:
     >>> rl.quaternion.from_matrix(np.diag([1.0, -1.0, -1.0]))  # pi about x
     array([0., 1., 0., 0.])
     """
-    return blockwise(_from_matrix_unchecked, [as_rotation_matrix(R, "R")], [2], (4,))
+    single, R = rotation_input(R, "R")
+    if single is not None:
+        return np.array(_single.from_matrix(single))
+    return blockwise(_from_matrix_unchecked, [R], [2], (4,))
 
 
 def to_matrix(q) -> np.ndarray:
@@ -547,7 +557,10 @@ def to_matrix(q) -> np.ndarray:
            [ 0.,  0.,  1.]])
     """
     q = as_array(q, "q", (4,))
-    return blockwise(lambda b: _to_matrix_unit(unit_quaternion(b, "q")), [q], [1], (3, 3))
+    if q.ndim == 1 and (u := _single.unit_quaternion(q.tolist())) is not None:
+        return _single.to_matrix(*u)
+    kernel = lambda b, out: _to_matrix_unit(unit_quaternion(b, "q"), out)  # noqa: E731
+    return blockwise(kernel, [q], [1], (3, 3), write_out=True)
 
 
 def angle_between(p, q) -> np.ndarray:

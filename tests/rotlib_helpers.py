@@ -15,6 +15,10 @@ from hypothesis import strategies as st
 
 PI = math.pi
 EPS_TOL = 1e-14  # max-abs threshold for round trips and oracle comparisons
+# Batch versus element-wise results: a single rotation takes rotlib's Python-float fast
+# path (rotlib/_single.py), a batch the NumPy kernels. libm and NumPy's SIMD sin, cos and
+# atan2 may round differently, so the two agree to a few ulps of quantities of size <= pi.
+ULP = 8 * float(2.0**-52)
 
 PROPER = ("ZYZ", "ZXZ", "XYX", "XZX", "YXY", "YZY")
 TAIT_BRYAN = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")

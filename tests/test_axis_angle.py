@@ -15,6 +15,7 @@ from .rotlib_helpers import (
     EPS_TOL,
     PI,
     SPECIAL_ANGLES,
+    ULP,
     angles_0_pi,
     max_abs,
     random_rotations,
@@ -147,10 +148,10 @@ def test_mixed_batch_exp_log(vs):
     v = np.array(vs)
     R = aa.exp(v)
     for i in range(len(v)):
-        assert max_abs(R[i], aa.exp(v[i])) <= 1e-16
+        assert max_abs(R[i], aa.exp(v[i])) <= ULP
     w = aa.log(R)
     assert max_abs(aa.exp(w), R) <= EPS_TOL
     k, a = aa.from_matrix(R)
     assert max_abs(aa.to_matrix(k, a), R) <= EPS_TOL
     for i in range(len(v)):
-        assert max_abs(w[i], aa.log(R[i])) <= 1e-16
+        assert max_abs(w[i], aa.log(R[i])) <= ULP

@@ -14,6 +14,7 @@ import rotlib as rl
 from .rotlib_helpers import (
     EPS_TOL,
     PI,
+    ULP,
     angles_0_pi,
     max_abs,
     quat_dist_up_to_sign,
@@ -275,5 +276,5 @@ def test_mixed_batch_conversions(qs):
     k, a = qt.to_axis_angle(q)
     assert max_abs(qt.to_matrix(qt.from_axis_angle(k, a)), R) <= EPS_TOL
     for i, x in enumerate(q):  # batch result == element-wise result
-        assert max_abs(back[i], qt.from_matrix(R[i])) <= 1e-16
-        assert max_abs(v[i], qt.to_rotvec(x)) <= 1e-16
+        assert max_abs(back[i], qt.from_matrix(R[i])) <= ULP
+        assert max_abs(v[i], qt.to_rotvec(x)) <= ULP
