@@ -14,10 +14,17 @@ import numpy as np
 
 from . import _single
 
-__all__ = ["as_array", "as_rotation_matrix", "as_quaternion", "rotation_atol"]
-
-_TAILS = {1: "(...)", 3: "(..., 3)", 4: "(..., 4)", 33: "(..., 3, 3)"}
-
+__all__ = [
+    "as_array",
+    "as_quaternion",
+    "as_rotation_matrix",
+    "blockwise",
+    "norm",
+    "rotation_atol",
+    "rotation_input",
+    "unit",
+    "unit_quaternion",
+]
 
 def _describe(tail: tuple[int, ...]) -> str:
     return "(" + ", ".join(["..."] + [str(n) for n in tail]) + ")"
@@ -35,6 +42,8 @@ def as_array(x, name: str, tail: tuple[int, ...] = ()) -> np.ndarray:
     if arr.dtype.kind not in "biuf":
         if arr.dtype.kind == "c":
             raise ValueError(f"{name} must be real, got a complex array")
+        if arr.dtype.kind != "O":  # strings, dates, structured data: not numbers
+            raise ValueError(f"{name} must be an array of real numbers, got dtype {arr.dtype}")
         try:
             arr = arr.astype(np.float64)
         except (TypeError, ValueError):
@@ -106,15 +115,6 @@ def rotation_atol(x) -> float:
     return 1e-6
 
 
-def orthogonality_error(R: np.ndarray) -> np.ndarray:
-    """Max-abs entry of ``R^T R - I`` over the last two axes (float64 input)."""
-    G = np.matmul(np.swapaxes(R, -1, -2), R)
-    G[..., 0, 0] -= 1.0
-    G[..., 1, 1] -= 1.0
-    G[..., 2, 2] -= 1.0
-    return np.abs(G).max(axis=(-2, -1))
-
-
 def det3(R: np.ndarray) -> np.ndarray:
     """Determinant of (..., 3, 3) arrays by the triple product (no LAPACK call)."""
     a, b, c = R[..., 0, :], R[..., 1, :], R[..., 2, :]
@@ -125,14 +125,14 @@ def det3(R: np.ndarray) -> np.ndarray:
     )
 
 
-def _column_errors(R: np.ndarray) -> np.ndarray:
+def max_orthogonality_error(R: np.ndarray) -> np.ndarray:
     """Max |R^T R - I| per matrix from the six column dot products (no matmul)."""
     c0, c1, c2 = R[..., :, 0], R[..., :, 1], R[..., :, 2]
     err = np.abs(np.einsum("...i,...i->...", c0, c0) - 1.0)
     for a, b in ((c1, c1), (c2, c2)):
-        np.maximum(err, np.abs(np.einsum("...i,...i->...", a, b) - 1.0), out=err)
+        err = np.maximum(err, np.abs(np.einsum("...i,...i->...", a, b) - 1.0))
     for a, b in ((c0, c1), (c0, c2), (c1, c2)):
-        np.maximum(err, np.abs(np.einsum("...i,...i->...", a, b)), out=err)
+        err = np.maximum(err, np.abs(np.einsum("...i,...i->...", a, b)))
     return err
 
 
@@ -140,7 +140,7 @@ def rotation_problem(R: np.ndarray, atol: float) -> str | None:
     """Describe why ``R`` (float64, (..., 3, 3)) is not a batch of rotations, or None."""
     if R.size == 0:
         return None
-    err = orthogonality_error(R)
+    err = max_orthogonality_error(R)
     worst = float(err.max())
     if worst > atol:
         idx = np.unravel_index(int(err.argmax()), err.shape) if err.ndim else ()
@@ -164,7 +164,7 @@ def as_rotation_matrix(R, name: str = "R", atol: float | None = None) -> np.ndar
         # diagnosis below runs only to word the error.
         flat = arr.reshape(-1, 3, 3)
         if all(
-            _column_errors(b).max() <= tol and not (det3(b) < 0).any()
+            max_orthogonality_error(b).max() <= tol and not (det3(b) < 0).any()
             for b in (flat[s : s + BLOCK] for s in range(0, flat.shape[0], BLOCK))
         ):
             return arr

@@ -25,7 +25,7 @@ from ._validation import (
     det3,
 )
 from ._validation import (
-    orthogonality_error as _orth_err,
+    max_orthogonality_error as _orth_err,
 )
 
 __all__ = [
