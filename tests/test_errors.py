@@ -342,3 +342,10 @@ def test_edge_inputs_never_return_nan(call):
     parts = out if isinstance(out, tuple) else (out,)
     for p in parts:
         assert np.all(np.isfinite(p)), out
+
+
+@pytest.mark.parametrize("bad", ["1.0", np.array(["0", "1", "0"]), np.datetime64("2026-01-01")])
+def test_non_numeric_input_raises(bad):
+    """Strings and dates are not numbers, even when NumPy could parse them."""
+    with pytest.raises(ValueError, match="angle must be an array of real numbers"):
+        rl.so3.rot_x(bad)
