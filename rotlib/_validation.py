@@ -143,7 +143,7 @@ def rotation_problem(R: np.ndarray, atol: float) -> str | None:
     err = max_orthogonality_error(R)
     worst = float(err.max())
     if worst > atol:
-        idx = np.unravel_index(int(err.argmax()), err.shape) if err.ndim else ()
+        idx = tuple(int(i) for i in np.unravel_index(int(err.argmax()), err.shape)) if err.ndim else ()
         where = f" at index {idx}" if idx else ""
         return (
             f"is not orthogonal: max |R^T R - I| = {worst:.3g}{where} "
