@@ -43,6 +43,7 @@ bench: $(STAMP)
 ## Worst-case errors on adversarial inputs against mpmath references, rotlib and SciPy.
 accuracy: $(STAMP)
 	$(BIN)/python benchmarks/accuracy.py
+	$(BIN)/python benchmarks/accuracy.py --block 8
 
 ## Only the site tests, against the existing _build/html (after `make book`).
 site-test: $(STAMP)

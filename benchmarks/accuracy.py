@@ -403,7 +403,14 @@ def run_slerp(table, rng):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--block", type=int, default=None,
+                    help="set rotlib's block size (e.g. 8), so that these small adversarial "
+                         "sets run through the blocked large-batch code paths")
     args = ap.parse_args(argv)
+    if args.block is not None:
+        import rotlib._validation
+        rotlib._validation.BLOCK = args.block
+        print(f"rotlib block size set to {args.block}: batches above it take the blocked paths")
     rng = np.random.default_rng(args.seed)
     t0 = time.perf_counter()
     table = Table()

@@ -35,8 +35,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _single
-from ._validation import BLOCK, as_array, as_rotation_matrix, blockwise, norm, rotation_input, unit
+from . import _single, _validation
+from ._validation import as_array, as_rotation_matrix, blockwise, norm, rotation_input, unit
 from .quaternion import (
     _from_matrix_unchecked,
     _from_rotvec,
@@ -167,12 +167,12 @@ def exp(rotvec) -> np.ndarray:
     v = as_array(rotvec, "rotvec", (3,))
     if v.ndim == 1 and (q := _single.from_rotvec(*v.tolist())) is not None:
         return _single.to_matrix(*q)
-    if v.size > 3 * BLOCK:
-        return _exp_rows(v.reshape(-1, 3)).reshape(v.shape[:-1] + (3, 3))
+    if v.size > 3 * _validation.BLOCK:
+        return _exp_rows(v.reshape(-1, 3), _validation.BLOCK).reshape(v.shape[:-1] + (3, 3))
     return _to_matrix_unit(_from_rotvec(v))
 
 
-def _exp_rows(v: np.ndarray) -> np.ndarray:
+def _exp_rows(v: np.ndarray, block: int) -> np.ndarray:
     r"""exp of a large (n, 3) batch, block by block on contiguous rows.
 
     Each block is transposed once into rows x, y, z; everything else runs on
@@ -186,11 +186,11 @@ def _exp_rows(v: np.ndarray) -> np.ndarray:
     n = v.shape[0]
     out = np.empty((n, 3, 3))
     flat = out.reshape(n, 9)
-    xyz = np.empty((3, BLOCK))
-    t = np.empty((10, BLOCK))
-    S = np.empty((9, BLOCK))
-    for start in range(0, n, BLOCK):
-        b = min(BLOCK, n - start)
+    xyz = np.empty((3, block))
+    t = np.empty((10, block))
+    S = np.empty((9, block))
+    for start in range(0, n, block):
+        b = min(block, n - start)
         rows, tb, Sb = xyz[:, :b], t[:, :b], S[:, :b]
         np.copyto(rows, v[start : start + b].T)
         x, y, z = rows
