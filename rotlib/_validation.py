@@ -158,7 +158,11 @@ def rotation_problem(R: np.ndarray, atol: float) -> str | None:
 def as_rotation_matrix(R, name: str = "R", atol: float | None = None) -> np.ndarray:
     """Validate a (batch of) rotation matrices and return it as float64."""
     arr = as_array(R, name, (3, 3))
-    tol = rotation_atol(np.asarray(R)) if atol is None else atol
+    return _check_rotations(arr, name, rotation_atol(np.asarray(R)) if atol is None else atol)
+
+
+def _check_rotations(arr: np.ndarray, name: str, tol: float) -> np.ndarray:
+    """Raise unless the float64 (..., 3, 3) array ``arr`` holds rotations; return it."""
     if arr.size > 9 * BLOCK:
         # Large batches: a cheap pass block by block (in cache); the full
         # diagnosis below runs only to word the error.
@@ -178,8 +182,8 @@ def rotation_input(R, name: str = "R"):
     """Validate rotation matrices: ``(nine floats, None)`` for one matrix, else ``(None, array)``.
 
     A single matrix is checked in Python floats (see :mod:`rotlib._single`);
-    a batch, or a single matrix that fails that check, goes through
-    :func:`as_rotation_matrix`, which raises with the full diagnosis.
+    a batch, or a single matrix that fails that check, gets the full check,
+    which raises with the diagnosis.
     """
     arr = as_array(R, name, (3, 3))
     tol = rotation_atol(np.asarray(R))
@@ -187,7 +191,7 @@ def rotation_input(R, name: str = "R"):
         r = arr.ravel().tolist()
         if _single.is_rotation(r, tol):
             return r, None
-    return None, as_rotation_matrix(arr, name, tol)
+    return None, _check_rotations(arr, name, tol)
 
 
 BLOCK = 4096
