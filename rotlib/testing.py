@@ -1,0 +1,696 @@
+r"""Assertion helpers for exercise checks: failures that say what went wrong.
+
+Every helper raises :class:`AssertionError` whose **first line** names the
+call and its input, the expected value and the value that came back, e.g.::
+
+    compose(R1, R2) with R1 = rot_z(90°), R2 = rot_x(90°): expected [[0, 0, 1], ...], got [[...]]
+
+Further lines add detail (the largest error, how many entries of a batch
+differ, the tolerance). Values are printed compactly: rounded to a few
+significant digits, rounding noise such as ``6.1e-17`` shown as ``0``, no
+``-0``, big arrays truncated with their shape; angles optionally in degrees.
+
+The helpers are what the course's check cells call, so they run in a
+student's environment too: this module needs only NumPy and rotlib.
+
+- :func:`assert_close`: arrays equal to a tolerance; for a batch, names the
+  first failing index and that row of the inputs.
+- :func:`assert_equal`: exact equality (booleans, integers, strings, shapes).
+- :func:`assert_same_rotation`: matrices, or quaternions compared as
+  rotations (``q`` and ``-q`` are the same rotation).
+- :func:`assert_shape`: the shape of a result.
+- :func:`case`: labels the assertions of one loop iteration.
+- :func:`call_repr`, :func:`fmt`, :func:`describe_rotation`: the formatting
+  the messages use, for checks that build their own message.
+
+Conventions are the course's (see the book's conventions page): rotation
+matrices ``(..., 3, 3)``, scalar-first quaternions ``(..., 4)``, radians.
+
+Examples
+--------
+>>> import numpy as np
+>>> from rotlib.testing import assert_close
+>>> assert_close(np.sqrt(2.0) ** 2, 2.0, call="sqrt(2)**2")      # passes: no output
+>>> assert_close(3.0, 2.0, call="f(1)")
+Traceback (most recent call last):
+    ...
+AssertionError: f(1): expected 2, got 3
+error 1 > atol 1e-12
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "assert_close",
+    "assert_equal",
+    "assert_same_rotation",
+    "assert_shape",
+    "case",
+    "call_repr",
+    "describe_rotation",
+    "fmt",
+]
+
+# How many entries an array may have before it is truncated in a message.
+MAX_ITEMS = 12
+
+
+# --------------------------------------------------------------------------- formatting
+
+
+def _fmt_number(x: float, digits: int) -> str:
+    if math.isnan(x):
+        return "nan"
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    if x == 0:
+        return "0"
+    s = f"{x:.{digits}g}"
+    if "e" in s:
+        mant, exp = s.split("e")
+        s = f"{mant}e{int(exp)}"
+    return s
+
+
+def _scale(*values: Any) -> float:
+    """The largest finite magnitude among ``values`` (0 if none)."""
+    best = 0.0
+    for v in values:
+        try:
+            a = np.asarray(v, dtype=float)
+        except (TypeError, ValueError):
+            continue
+        finite = a[np.isfinite(a)]
+        if finite.size:
+            best = max(best, float(np.max(np.abs(finite))))
+    return best
+
+
+def _clean(a: NDArray[Any], scale: float | None = None) -> NDArray[Any]:
+    """Replace rounding noise (relative to ``scale``, by default the largest entry) by 0."""
+    if a.dtype.kind not in "fc" or a.size == 0:
+        return a
+    a = np.array(a, dtype=float)
+    finite = np.isfinite(a)
+    if not finite.any():
+        return a
+    if scale is None:
+        scale = float(np.max(np.abs(a[finite])))
+    noise = finite & (np.abs(a) <= 1e-12 * scale)
+    a[noise] = 0.0
+    return a
+
+
+def _nested(a: NDArray[Any], digits: int) -> str:
+    if a.ndim == 0:
+        v = a.item()
+        if isinstance(v, (bool, np.bool_)):
+            return str(bool(v))
+        if isinstance(v, (int, np.integer)):
+            return str(int(v))
+        if isinstance(v, (float, np.floating)):
+            return _fmt_number(float(v), digits)
+        return repr(v)
+    return "[" + ", ".join(_nested(a[i], digits) for i in range(a.shape[0])) + "]"
+
+
+def fmt(
+    value: Any,
+    *,
+    digits: int = 4,
+    degrees: bool = False,
+    max_items: int = MAX_ITEMS,
+    scale: float | None = None,
+) -> str:
+    r"""Format a value compactly for an assertion message.
+
+    Numbers are rounded to ``digits`` significant digits; entries smaller than
+    :math:`10^{-12}` times the largest entry (rounding noise) print as ``0``;
+    ``-0`` prints as ``0``. Arrays with more than ``max_items`` entries are
+    cut after their first rows and end with ``... (shape (N, ...))``.
+
+    Parameters
+    ----------
+    value : array_like, str, None or any object
+        What to format. Strings are returned unchanged (so a caller can pass
+        a description such as ``"rot_z(90°)"``); objects that are not
+        numeric arrays are shown with ``repr``.
+    digits : int
+        Significant digits.
+    degrees : bool
+        If true, ``value`` is in radians and is shown in degrees with a
+        ``°`` sign (``1.5708`` becomes ``90°``).
+    max_items : int
+        Largest number of entries shown in full.
+    scale : float, optional
+        The magnitude that rounding noise is relative to; by default the
+        largest entry of ``value``. The assertions pass the largest entry of
+        the expected and actual values together, so ``cos(90°) = 6.1e-17``
+        shows as ``0`` next to a wrong answer of 5.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import rotlib as rl
+    >>> fmt(rl.so3.rot_z(np.pi / 2))
+    '[[0, -1, 0], [1, 0, 0], [0, 0, 1]]'
+    >>> fmt(np.pi / 3, degrees=True)
+    '60°'
+    >>> fmt(np.arange(30.0).reshape(10, 3))
+    '[[0, 1, 2], [3, 4, 5], [6, 7, 8], [9, 10, 11], ... (shape (10, 3))]'
+    >>> fmt("rot_x(90°)"), fmt(None)
+    ('rot_x(90°)', 'None')
+    """
+    if isinstance(value, str):
+        return value
+    if value is None:
+        return "None"
+    try:
+        a = np.asarray(value)
+    except Exception:  # ragged sequences and the like
+        return repr(value)
+    if a.dtype.kind not in "biufc":
+        return repr(value)
+    if a.dtype.kind == "c":
+        return repr(value)
+    if degrees and a.dtype.kind in "iuf":
+        a = np.degrees(a.astype(float))
+    if a.dtype.kind == "f":
+        if scale is not None and degrees:
+            scale = float(np.degrees(scale))
+        a = _clean(a, scale)
+    suffix = "°" if degrees else ""
+    if a.ndim == 0:
+        return _nested(a, digits) + suffix
+    if a.size <= max_items:
+        out = _nested(a, digits)
+    else:
+        row = max(1, int(np.prod(a.shape[1:])))
+        n_rows = max(1, max_items // row)
+        head = a[:n_rows]
+        if row > max_items:  # a single row is already too big: flatten
+            head = a.reshape(-1)[:max_items]
+        inner = ", ".join(_nested(head[i], digits) for i in range(head.shape[0]))
+        return f"[{inner}, ... (shape {a.shape})]" + suffix
+    return out + suffix
+
+
+def call_repr(name: str, /, **args: Any) -> str:
+    """Describe a call and its arguments for the first line of a message.
+
+    Parameters
+    ----------
+    name : str
+        The function's name.
+    **args
+        Argument names and values, in call order. A string value is shown as
+        given (``R1="rot_z(90°)"``); anything else through :func:`fmt`.
+
+    Returns
+    -------
+    str
+        ``"name(a, b) with a = ..., b = ..."``.
+
+    Examples
+    --------
+    >>> call_repr("compose", R1="rot_z(90°)", R2="rot_x(90°)")
+    'compose(R1, R2) with R1 = rot_z(90°), R2 = rot_x(90°)'
+    >>> call_repr("wrap", x=[3.5, -0.0])
+    'wrap(x) with x = [3.5, 0]'
+    """
+    if not args:
+        return f"{name}()"
+    names = ", ".join(args)
+    values = ", ".join(f"{k} = {fmt(v)}" for k, v in args.items())
+    return f"{name}({names}) with {values}"
+
+
+def describe_rotation(R: Any, *, digits: int = 4) -> str:
+    r"""Describe a rotation matrix or quaternion as angle and axis.
+
+    Uses :func:`rotlib.axis_angle.from_matrix` (angle in :math:`[0, \pi]`);
+    a quaternion ``(w, x, y, z)`` is converted with
+    :func:`rotlib.quaternion.to_matrix` first. Anything that is not a
+    rotation is described as such, with its determinant when it has one.
+
+    Parameters
+    ----------
+    R : array_like, shape (3, 3) or (4,)
+        One rotation.
+    digits : int
+        Significant digits of the angle and axis.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> describe_rotation(rl.so3.rot_z(1.5707963267948966))
+    '90° about [0, 0, 1]'
+    >>> describe_rotation([[1, 0, 0], [0, 1, 0], [0, 0, -1]])
+    'not a rotation (det -1)'
+    """
+    from . import axis_angle, quaternion, so3
+
+    try:
+        a = np.asarray(R, dtype=float)
+    except (TypeError, ValueError):
+        return "not a rotation"
+    if a.shape == (4,):
+        n = float(np.linalg.norm(a))
+        if not np.isfinite(n) or abs(n - 1.0) > 1e-9:
+            return f"not a unit quaternion (norm {_fmt_number(n, digits)})"
+        a = quaternion.to_matrix(a)
+    if a.shape != (3, 3) or not np.all(np.isfinite(a)):
+        return "not a rotation"
+    if not bool(so3.is_rotation_matrix(a)):
+        return f"not a rotation (det {_fmt_number(float(np.linalg.det(a)), digits)})"
+    if np.allclose(a, np.eye(3), atol=1e-15, rtol=0):
+        return "the identity"
+    # rotlib 0.1 is untyped: bind before calling so strict type checks stay clean.
+    from_matrix: Callable[[Any], tuple[Any, Any]] = axis_angle.from_matrix
+    axis, angle = from_matrix(a)
+    return f"{fmt(angle, degrees=True, digits=digits)} about {fmt(axis, digits=digits)}"
+
+
+# --------------------------------------------------------------------------- assertions
+
+
+def _as_array(value: Any, call: str, expected: NDArray[Any]) -> NDArray[Any]:
+    """The actual value as an array, or an AssertionError saying why not."""
+    if value is None:
+        raise AssertionError(
+            f"{call}: expected {fmt(expected)}, got None (did the function forget to return?)"
+        )
+    try:
+        a = np.asarray(value)
+    except Exception:
+        raise AssertionError(f"{call}: expected {fmt(expected)}, got {value!r}") from None
+    if a.dtype.kind not in "biuf" and expected.dtype.kind in "biuf":
+        raise AssertionError(
+            f"{call}: expected {fmt(expected)}, got {value!r} (not an array of real numbers)"
+        )
+    return a
+
+
+def _core_ndim(shape: tuple[int, ...]) -> int:
+    if len(shape) >= 2 and shape[-2:] == (3, 3):
+        return 2
+    if len(shape) >= 1 and shape[-1] in (3, 4):
+        return 1
+    return 0
+
+
+def _pair(expected: Any, actual: Any, degrees: bool = False) -> str:
+    """``expected X, got Y``, rounding noise judged on the scale of both."""
+    scale = _scale(expected, actual)
+    e = fmt(expected, degrees=degrees, scale=scale)
+    return f"expected {e}, got {fmt(actual, degrees=degrees, scale=scale)}"
+
+
+def _input_part(
+    inputs: Mapping[str, Any] | None, batch_index: tuple[int, ...], batch_shape: tuple[int, ...]
+) -> str:
+    if not inputs:
+        return ""
+    parts = []
+    for name, value in inputs.items():
+        if isinstance(value, str):
+            parts.append(f"{name} = {value}")
+            continue
+        x = np.asarray(value)
+        if batch_index and x.shape[: len(batch_shape)] == batch_shape:
+            x = x[batch_index]
+        parts.append(f"{name} = {fmt(x)}")
+    return " with " + ", ".join(parts)
+
+
+def _index_str(index: tuple[int, ...]) -> str:
+    return str(index[0]) if len(index) == 1 else str(tuple(int(i) for i in index))
+
+
+def _shape_mismatch(call: str, a: NDArray[Any], e: NDArray[Any]) -> AssertionError:
+    return AssertionError(
+        f"{call}: expected shape {e.shape}, got shape {a.shape}\n"
+        f"expected {fmt(e)}\ngot      {fmt(a)}"
+    )
+
+
+def assert_close(
+    actual: Any,
+    expected: Any,
+    *,
+    call: str,
+    atol: float = 1e-12,
+    rtol: float = 0.0,
+    inputs: Mapping[str, Any] | None = None,
+    core_ndim: int | None = None,
+    degrees: bool = False,
+    broadcast: bool = False,
+) -> None:
+    r"""Assert that ``actual`` equals ``expected`` to a tolerance.
+
+    Passes when :math:`|a - e| \le \mathrm{atol} + \mathrm{rtol}\,|e|` for
+    every entry (NaN never passes) and the shapes are equal. For a batch, the
+    message names the first failing batch index and, if ``inputs`` are given,
+    that row of each input.
+
+    Parameters
+    ----------
+    actual : array_like
+        What the code under test returned.
+    expected : array_like
+        The right answer.
+    call : str
+        The call that produced ``actual``, with its input when it is one
+        case, e.g. ``"rodrigues(k, θ) with k = [0, 0, 1], θ = 90°"``
+        (see :func:`call_repr`).
+    atol, rtol : float
+        Absolute and relative tolerance.
+    inputs : mapping of str to array_like, optional
+        The batch inputs by name. Each one whose leading dimensions are the
+        batch shape is shown at the failing index; others (strings, shared
+        inputs) are shown whole.
+    core_ndim : int, optional
+        Number of trailing dimensions of one result (0 for a scalar, 1 for a
+        vector or quaternion, 2 for a matrix). By default: 2 if the shape
+        ends in ``(3, 3)``, 1 if it ends in 3 or 4, else 0; and a result of
+        at most 12 entries without ``inputs`` is shown whole.
+    degrees : bool
+        Values are angles in radians: show them in degrees.
+    broadcast : bool
+        Accept an ``actual`` that broadcasts to ``expected``'s shape (a
+        constant returned for a whole batch); by default shapes must be equal.
+
+    Raises
+    ------
+    AssertionError
+        First line: ``call [at index i with inputs]: expected ..., got ...``;
+        the next line gives the largest error and the tolerance.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> assert_close([1.0, 2.0 + 1e-14], [1, 2], call="f()")
+    >>> x = np.array([0.0, 1.0, 2.0])
+    >>> assert_close(x ** 2 + np.array([0, 0, 0.5]), x ** 2, call="square(x)",
+    ...              inputs={"x": x}, core_ndim=0)
+    Traceback (most recent call last):
+        ...
+    AssertionError: square(x) at index 2 with x = 2: expected 4, got 4.5
+    1 of 3 results differ; largest error 0.5 > atol 1e-12 at index 2
+    """
+    e = np.asarray(expected)
+    a = _as_array(actual, call, e)
+    if a.shape != e.shape:
+        if broadcast:
+            try:
+                a = np.broadcast_to(a, e.shape)
+            except ValueError:
+                raise _shape_mismatch(call, a, e) from None
+        else:
+            raise _shape_mismatch(call, a, e)
+    if e.dtype.kind == "b" or a.dtype.kind == "b":
+        assert_equal(a, e, call=call, inputs=inputs, core_ndim=core_ndim)
+        return
+    af, ef = a.astype(float), e.astype(float)
+    with np.errstate(invalid="ignore"):
+        err = np.abs(af - ef)
+        tol = atol + rtol * np.abs(ef)
+        bad = ~(err <= tol)  # NaN counts as bad
+    same_inf = np.isinf(af) & np.isinf(ef) & (np.sign(af) == np.sign(ef))
+    bad &= ~same_inf
+    if not bad.any():
+        return
+    tol_txt = f"atol {_fmt_number(atol, 3)}" + (f" + rtol {_fmt_number(rtol, 3)}·|expected|" if rtol else "")
+    err_f = np.where(np.isnan(err), np.inf, err)
+    worst = np.unravel_index(int(np.argmax(np.where(bad, err_f, -1.0))), bad.shape)
+    worst_err = float(err[worst])
+    where = _index_str(tuple(int(i) for i in worst)) if e.ndim else ""
+    core = _core_ndim(e.shape) if core_ndim is None else core_ndim
+    core = min(core, e.ndim)
+    batch_shape = e.shape[: e.ndim - core]
+    if not batch_shape or (inputs is None and core_ndim is None and e.size <= MAX_ITEMS):
+        # one result, or a few values: show them whole
+        at = f" at index {where}" if e.ndim else ""
+        raise AssertionError(
+            f"{call}: {_pair(e, a, degrees)}\n"
+            f"{'largest error' if e.size > 1 else 'error'} {_fmt_number(worst_err, 3)}{at} > {tol_txt}"
+        )
+    bad_rows = bad.reshape(batch_shape + (-1,)).any(axis=-1)
+    first = tuple(int(i) for i in np.unravel_index(int(np.argmax(bad_rows)), batch_shape))
+    n_bad, n = int(bad_rows.sum()), int(bad_rows.size)
+    raise AssertionError(
+        f"{call} at index {_index_str(first)}{_input_part(inputs, first, batch_shape)}: "
+        f"{_pair(e[first], a[first], degrees)}\n"
+        f"{n_bad} of {n} results differ; largest error {_fmt_number(worst_err, 3)} > {tol_txt} "
+        f"at index {_index_str(tuple(int(i) for i in worst[: len(batch_shape)]))}"
+    )
+
+
+def assert_equal(
+    actual: Any,
+    expected: Any,
+    *,
+    call: str,
+    inputs: Mapping[str, Any] | None = None,
+    core_ndim: int | None = 0,
+) -> None:
+    """Assert exact equality: booleans, integers, strings, tuples, arrays of them.
+
+    Parameters
+    ----------
+    actual, expected : any
+        Compared with ``==``; arrays must have the same shape and all entries
+        equal. ``True`` and ``np.True_`` are equal, as are ``(3,)`` and ``[3]``.
+    call : str
+        The call that produced ``actual`` (see :func:`call_repr`).
+    inputs : mapping of str to array_like, optional
+        Batch inputs, shown at the first failing index (see :func:`assert_close`).
+    core_ndim : int, optional
+        Trailing dimensions of one result; 0 (each entry is one result) by default.
+
+    Raises
+    ------
+    AssertionError
+        First line: ``call [at index i with inputs]: expected ..., got ...``.
+
+    Examples
+    --------
+    >>> assert_equal("yzx", "yzx", call="equivalent(a, 'XZY')[0]")
+    >>> import numpy as np
+    >>> x = np.array([1.0, 2.0, 3.0])
+    >>> assert_equal(x > 1.5, [False, True, False], call="is_big(x)", inputs={"x": x})
+    Traceback (most recent call last):
+        ...
+    AssertionError: is_big(x) at index 2 with x = 3: expected False, got True
+    1 of 3 results differ
+    """
+    if isinstance(expected, str) or isinstance(actual, str) or expected is None:
+        if not (type(actual) is type(expected) and actual == expected) and not (
+            isinstance(actual, str) and isinstance(expected, str) and actual == expected
+        ):
+            raise AssertionError(f"{call}: expected {expected!r}, got {actual!r}")
+        return
+    e = np.asarray(expected)
+    a = _as_array(actual, call, e)
+    if a.shape != e.shape:
+        raise _shape_mismatch(call, a, e)
+    bad = ~np.asarray(a == e)
+    if not bad.any():
+        return
+    if e.ndim == 0:
+        raise AssertionError(f"{call}: expected {fmt(e)}, got {fmt(a)}")
+    core = min(0 if core_ndim is None else core_ndim, e.ndim)
+    batch_shape = e.shape[: e.ndim - core]
+    if not batch_shape:
+        raise AssertionError(f"{call}: expected {fmt(e)}, got {fmt(a)}")
+    bad_rows = bad.reshape(batch_shape + (-1,)).any(axis=-1)
+    first = tuple(int(i) for i in np.unravel_index(int(np.argmax(bad_rows)), batch_shape))
+    raise AssertionError(
+        f"{call} at index {_index_str(first)}{_input_part(inputs, first, batch_shape)}: "
+        f"expected {fmt(e[first])}, got {fmt(a[first])}\n"
+        f"{int(bad_rows.sum())} of {int(bad_rows.size)} results differ"
+    )
+
+
+def assert_shape(actual: Any, shape: Sequence[int], *, call: str) -> None:
+    """Assert that a result has the given shape.
+
+    Parameters
+    ----------
+    actual : array_like
+        The result.
+    shape : sequence of int
+        The expected shape.
+    call : str
+        The call that produced ``actual``, with the input's shape, e.g.
+        ``"hat(v) with v of shape (4, 5, 3)"``.
+
+    Raises
+    ------
+    AssertionError
+        ``call: expected shape (...), got shape (...)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> assert_shape(np.zeros((4, 5, 3, 3)), (4, 5, 3, 3), call="hat(v) with v of shape (4, 5, 3)")
+    >>> assert_shape(np.zeros((20, 3, 3)), (4, 5, 3, 3), call="hat(v) with v of shape (4, 5, 3)")
+    Traceback (most recent call last):
+        ...
+    AssertionError: hat(v) with v of shape (4, 5, 3): expected shape (4, 5, 3, 3), got shape (20, 3, 3)
+    """
+    want = tuple(int(s) for s in shape)
+    if actual is None:
+        raise AssertionError(f"{call}: expected shape {want}, got None")
+    try:
+        got = np.shape(actual)
+    except Exception:
+        raise AssertionError(f"{call}: expected shape {want}, got {actual!r}") from None
+    if got != want:
+        raise AssertionError(f"{call}: expected shape {want}, got shape {got}")
+
+
+def assert_same_rotation(
+    actual: Any,
+    expected: Any,
+    *,
+    call: str,
+    atol: float = 1e-12,
+    inputs: Mapping[str, Any] | None = None,
+) -> None:
+    r"""Assert that ``actual`` is the same rotation as ``expected``.
+
+    Rotation matrices, shape ``(..., 3, 3)``, are compared entry by entry.
+    Unit quaternions ``(w, x, y, z)``, shape ``(..., 4)``, are compared as
+    rotations: ``q`` and ``-q`` are the same rotation, so each actual
+    quaternion is compared with whichever of :math:`\pm` ``expected`` is
+    nearer. A quaternion whose norm is not 1 (within ``atol``, relative) fails:
+    it is not a rotation.
+
+    Parameters
+    ----------
+    actual, expected : array_like, shape (..., 3, 3) or (..., 4)
+        Both matrices or both quaternions, the same shape.
+    call : str
+        The call that produced ``actual`` (see :func:`call_repr`).
+    atol : float
+        Tolerance on each entry.
+    inputs : mapping of str to array_like, optional
+        Batch inputs, shown at the first failing index.
+
+    Raises
+    ------
+    AssertionError
+        First line ``call [at index i with inputs]: expected ..., got ...``
+        with, for a wrong rotation, both described as angle and axis.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> q = np.array([np.cos(0.5), 0.0, 0.0, np.sin(0.5)])
+    >>> assert_same_rotation(-q, q, call="f()")          # the same rotation: passes
+    >>> assert_same_rotation([0.0, 0, 0, 1], [1.0, 0, 0, 0], call="g()")
+    Traceback (most recent call last):
+        ...
+    AssertionError: g(): expected [1, 0, 0, 0] (the identity), got [0, 0, 0, 1] (180° about [0, 0, 1])
+    largest error 1 > atol 1e-12 (compared up to the sign of q: q and -q are the same rotation)
+    """
+    e = np.asarray(expected, dtype=float)
+    if e.ndim == 0 or e.shape[-1] not in (3, 4) or (e.shape[-1] == 3 and e.shape[-2:] != (3, 3)):
+        raise ValueError(
+            f"assert_same_rotation: expected must have shape (..., 3, 3) or (..., 4), got {e.shape}"
+        )
+    a = _as_array(actual, call, e)
+    if a.shape != e.shape:
+        raise _shape_mismatch(call, a, e)
+    a = a.astype(float)
+    quat = e.shape[-1] == 4
+    core = 1 if quat else 2
+    batch_shape = e.shape[: e.ndim - core]
+    a_cmp = a
+    note = ""
+    if quat:
+        with np.errstate(invalid="ignore"):
+            norm = np.linalg.norm(a, axis=-1)
+            not_unit = ~(np.abs(norm - 1.0) <= atol * 10)
+        if not_unit.any():
+            idx = tuple(int(i) for i in np.unravel_index(int(np.argmax(not_unit)), not_unit.shape))
+            at = f" at index {_index_str(idx)}{_input_part(inputs, idx, batch_shape)}" if batch_shape else ""
+            raise AssertionError(
+                f"{call}{at}: expected a unit quaternion {fmt(e[idx])}, got {fmt(a[idx])} "
+                f"of norm {_fmt_number(float(norm[idx]), 6)}"
+            )
+        sign = np.where(np.sum(a * e, axis=-1, keepdims=True) < 0, -1.0, 1.0)
+        a_cmp = sign * a
+        note = " (compared up to the sign of q: q and -q are the same rotation)"
+    with np.errstate(invalid="ignore"):
+        err = np.abs(a_cmp - e)
+        bad = ~(err <= atol)
+    if not bad.any():
+        return
+    err_f = np.where(np.isnan(err), np.inf, err)
+    worst_err = float(np.max(np.where(bad, err_f, -1.0)))
+    bad_rows = bad.reshape(batch_shape + (-1,)).any(axis=-1)
+    if batch_shape:
+        first = tuple(int(i) for i in np.unravel_index(int(np.argmax(bad_rows)), batch_shape))
+        at = f" at index {_index_str(first)}{_input_part(inputs, first, batch_shape)}"
+        count = f"{int(bad_rows.sum())} of {int(bad_rows.size)} results differ; "
+    else:
+        first, at, count = (), "", ""
+    ef, af = e[first], a[first]
+    raise AssertionError(
+        f"{call}{at}: expected {fmt(ef, scale=1.0)} ({describe_rotation(ef)}), "
+        f"got {fmt(af, scale=max(1.0, _scale(af)))} ({describe_rotation(af)})\n"
+        f"{count}largest error {_fmt_number(worst_err, 3)} > atol {_fmt_number(atol, 3)}{note}"
+    )
+
+
+@contextlib.contextmanager
+def case(label: str) -> Iterator[None]:
+    """Label the assertions of one case of a loop.
+
+    An :class:`AssertionError` raised inside the block is re-raised with
+    ``[label] `` in front of its first line, so a failure says which case of
+    the loop it was. Other exceptions (an error in the code under test) pass
+    through unchanged, with the label added as a note where Python supports it.
+
+    Parameters
+    ----------
+    label : str
+        The case, e.g. ``"axis [1, -1, 1], θ = 90°"``.
+
+    Examples
+    --------
+    >>> for deg in (0, 90):
+    ...     with case(f"θ = {deg}°"):
+    ...         assert_close(deg % 60, deg, call=f"f({deg})")
+    Traceback (most recent call last):
+        ...
+    AssertionError: [θ = 90°] f(90): expected 90, got 30
+    error 60 > atol 1e-12
+    """
+    try:
+        yield
+    except AssertionError as err:
+        text = str(err) or "assertion failed (no message)"
+        raise AssertionError(f"[{label}] {text}") from None
+    except Exception as err:
+        if hasattr(err, "add_note"):
+            err.add_note(f"in case [{label}]")
+        raise
