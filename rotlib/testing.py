@@ -318,8 +318,12 @@ def _core_ndim(shape: tuple[int, ...]) -> int:
 def _pair(expected: Any, actual: Any, degrees: bool = False) -> str:
     """``expected X, got Y``, rounding noise judged on the scale of both."""
     scale = _scale(expected, actual)
-    e = fmt(expected, degrees=degrees, scale=scale)
-    return f"expected {e}, got {fmt(actual, degrees=degrees, scale=scale)}"
+    for digits in (4, 8, 12, 17):  # more digits until the two differ on the page
+        e = fmt(expected, degrees=degrees, scale=scale, digits=digits)
+        a = fmt(actual, degrees=degrees, scale=scale, digits=digits)
+        if e != a:
+            break
+    return f"expected {e}, got {a}"
 
 
 def _input_part(

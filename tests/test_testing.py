@@ -142,6 +142,12 @@ def test_assert_close_core_ndim_inference():
     assert first_line(ei) == "g(x) at index 1: expected [0, 0, 0], got [0, 0, 1]"
 
 
+def test_assert_close_shows_enough_digits_to_see_the_difference():
+    with pytest.raises(AssertionError) as ei:
+        assert_close(np.pi / 2 + 1e-9, np.pi / 2, call="pitch(R)")
+    assert first_line(ei) == "pitch(R): expected 1.57079632679, got 1.57079632779"
+
+
 def test_assert_close_nan_never_passes():
     with pytest.raises(AssertionError) as ei:
         assert_close(np.nan, 0.0, call="angle(I, I)")
