@@ -20,6 +20,8 @@ student's environment too: this module needs only NumPy and rotlib.
   rotations (``q`` and ``-q`` are the same rotation).
 - :func:`assert_shape`: the shape of a result.
 - :func:`case`: labels the assertions of one loop iteration.
+- :func:`forbidden`: makes some functions fail while a check runs, to
+  enforce a rule the exercise states ("without calling rotlib").
 - :func:`call_repr`, :func:`fmt`, :func:`describe_rotation`: the formatting
   the messages use, for checks that build their own message.
 
@@ -42,6 +44,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import sys
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any
 
@@ -54,6 +57,7 @@ __all__ = [
     "assert_same_rotation",
     "assert_shape",
     "case",
+    "forbidden",
     "call_repr",
     "describe_rotation",
     "fmt",
@@ -698,3 +702,68 @@ def case(label: str) -> Iterator[None]:
         if hasattr(err, "add_note"):
             err.add_note(f"in case [{label}]")
         raise
+
+
+@contextlib.contextmanager
+def forbidden(
+    *functions: Callable[..., Any],
+    rule: str,
+    namespace: dict[str, Any] | None = None,
+) -> Iterator[None]:
+    """Make calling any of ``functions`` fail inside the block.
+
+    Enforces a rule an exercise states, such as "without calling
+    ``rl.so3.angle_between``": each function is replaced, in the module that
+    defines it and, if ``namespace`` is given, under every name in that
+    namespace that refers to it (a ``from rotlib.so3 import angle_between``),
+    by a stand-in raising ``AssertionError(rule)``. Everything is restored on
+    exit, also when the block fails.
+
+    Parameters
+    ----------
+    *functions : callable
+        The functions to forbid (module-level functions, e.g.
+        ``rl.so3.angle_between``).
+    rule : str
+        The message of the failure: name the rule and the function.
+    namespace : dict, optional
+        Where the code under test was defined, usually ``globals()``.
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> def distance(R1, R2):
+    ...     return rl.so3.angle_between(R1, R2)
+    >>> with forbidden(rl.so3.angle_between, rule="distance(R1, R2) must not call rl.so3.angle_between"):
+    ...     distance(rl.so3.rot_x(0.1), rl.so3.rot_x(0.2))
+    Traceback (most recent call last):
+        ...
+    AssertionError: distance(R1, R2) must not call rl.so3.angle_between
+    >>> float(distance(rl.so3.rot_x(0.1), rl.so3.rot_x(0.2)))   # restored
+    0.1
+    """
+
+    def refuse(*args: Any, **kwargs: Any) -> Any:
+        raise AssertionError(rule)
+
+    saved: list[tuple[Any, str, Any]] = []
+    try:
+        for f in functions:
+            module = sys.modules.get(getattr(f, "__module__", "") or "")
+            name = getattr(f, "__name__", "")
+            if module is None or getattr(module, name, None) is not f:
+                raise ValueError(f"forbidden: {f!r} is not a module-level function")
+            saved.append((module, name, f))
+            setattr(module, name, refuse)
+        if namespace is not None:
+            for key, value in list(namespace.items()):
+                if any(value is f for f in functions):
+                    saved.append((namespace, key, value))
+                    namespace[key] = refuse
+        yield
+    finally:
+        for target, name, f in reversed(saved):
+            if isinstance(target, dict):
+                target[name] = f
+            else:
+                setattr(target, name, f)

@@ -19,6 +19,7 @@ from rotlib.testing import (
     case,
     describe_rotation,
     fmt,
+    forbidden,
 )
 
 DEG = np.pi / 180
@@ -308,3 +309,27 @@ def test_case_gives_bare_assertions_a_message_and_lets_other_errors_through():
     assert "in case [stub]" in getattr(ni.value, "__notes__", ["in case [stub]"])
     with case("passes"):
         assert_close(1.0, 1.0, call="f()")
+
+
+# --- forbidden ------------------------------------------------------------------
+
+
+def test_forbidden_blocks_module_and_alias_and_restores():
+    from rotlib.so3 import angle_between as alias
+
+    ns = {"ab": alias}
+    original = rl.so3.angle_between
+    with pytest.raises(AssertionError, match="^must not call angle_between$"), forbidden(
+        rl.so3.angle_between, rule="must not call angle_between", namespace=ns
+    ):
+        assert ns["ab"] is not alias
+        ns["ab"](np.eye(3), np.eye(3))
+    assert rl.so3.angle_between is original and ns["ab"] is alias
+    with pytest.raises(AssertionError, match="no"), forbidden(rl.so3.angle_between, rule="no"):
+        rl.so3.angle_between(np.eye(3), np.eye(3))
+    assert rl.so3.angle_between is original
+
+
+def test_forbidden_rejects_what_it_cannot_replace():
+    with pytest.raises(ValueError, match="not a module-level function"), forbidden(lambda: 0, rule="x"):
+        pass
