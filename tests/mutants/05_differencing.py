@@ -1,0 +1,195 @@
+"""Mutants of chapter 5's exercises (notebooks/05_differencing.ipynb): wrong solutions students write, and correct alternatives.
+
+Each section replaces one exercise's solution cell. The mutation test runs it
+after the chapter's lesson cells, followed by the canonical check: every
+``wrong`` section must fail its check and every ``alternative`` must pass.
+Never shown to students or on the site.
+"""
+
+# %% ex-differencing-angle wrong: the code of the prompt unchanged (R1.T and np.trace see the batch axes)
+import numpy as np
+
+
+def difference_angle(R1, R2):
+    R = np.asarray(R1).T @ np.asarray(R2)
+    return np.arccos((np.trace(R) - 1) / 2)
+
+
+# %% ex-differencing-angle wrong: batched, but still arccos of the trace (inaccurate for tiny angles)
+import numpy as np
+
+
+def difference_angle(R1, R2):
+    R = np.swapaxes(np.asarray(R1, dtype=float), -1, -2) @ np.asarray(R2, dtype=float)
+    c = 0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0)
+    return np.arccos(np.clip(c, -1.0, 1.0))
+
+
+# %% ex-differencing-angle wrong: atan2, but the factor 1/2 forgotten in the cosine
+import numpy as np
+
+
+def difference_angle(R1, R2):
+    R = np.swapaxes(np.asarray(R1, dtype=float), -1, -2) @ np.asarray(R2, dtype=float)
+    c = np.trace(R, axis1=-2, axis2=-1) - 1.0
+    skew = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
+                           R[..., 1, 0] - R[..., 0, 1]], axis=-1)
+    return np.arctan2(np.linalg.norm(skew, axis=-1), c)
+
+
+# %% ex-differencing-angle wrong: np.trace without axis1/axis2 (sums over the batch axes)
+import numpy as np
+
+
+def difference_angle(R1, R2):
+    R = np.swapaxes(np.asarray(R1, dtype=float), -1, -2) @ np.asarray(R2, dtype=float)
+    c = 0.5 * (np.trace(R) - 1.0)
+    skew = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
+                           R[..., 1, 0] - R[..., 0, 1]], axis=-1)
+    return np.arctan2(np.linalg.norm(skew, axis=-1), c)
+
+
+# %% ex-differencing-angle wrong: calls rl.so3.angle_between, which the exercise forbids
+import rotlib as rl
+
+
+def difference_angle(R1, R2):
+    return rl.so3.angle_between(R1, R2)
+
+
+# %% ex-differencing-angle alternative: sin from the Frobenius norm of M - M^T, and M = R1 R2^T (same angle)
+import numpy as np
+
+
+def difference_angle(R1, R2):
+    M = np.asarray(R1, dtype=float) @ np.swapaxes(np.asarray(R2, dtype=float), -1, -2)
+    s = np.linalg.norm(M - np.swapaxes(M, -1, -2), axis=(-2, -1)) / (2 * np.sqrt(2))
+    c = 0.5 * (np.einsum("...ii->...", M) - 1.0)
+    return np.arctan2(s, c)
+
+
+# %% ex-differencing-bch3 wrong: sign slip in the commutator (1/2 b x a)
+import numpy as np
+
+
+def bch3(a, b):
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    ab = np.cross(a, b)
+    return a + b - 0.5 * ab + (np.cross(a, ab) + np.cross(b, np.cross(b, a))) / 12.0
+
+
+# %% ex-differencing-bch3 wrong: a x (b x a) instead of a x (a x b) in the third-order term
+import numpy as np
+
+
+def bch3(a, b):
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    ab = np.cross(a, b)
+    return a + b + 0.5 * ab + (np.cross(a, np.cross(b, a)) + np.cross(b, np.cross(b, a))) / 12.0
+
+
+# %% ex-differencing-bch3 wrong: stops at second order
+import numpy as np
+
+
+def bch3(a, b):
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    return a + b + 0.5 * np.cross(a, b)
+
+
+# %% ex-differencing-bch3 wrong: 1/6 instead of 1/12 for the third-order term
+import numpy as np
+
+
+def bch3(a, b):
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    ab = np.cross(a, b)
+    return a + b + 0.5 * ab + (np.cross(a, ab) + np.cross(b, np.cross(b, a))) / 6.0
+
+
+# %% ex-differencing-bch3 alternative: matrix commutators with rl.so3.hat and rl.so3.vee
+import numpy as np
+
+import rotlib as rl
+
+
+def bch3(a, b):
+    A, B = rl.so3.hat(a), rl.so3.hat(b)
+
+    def br(X, Y):
+        return X @ Y - Y @ X
+
+    AB = br(A, B)
+    return rl.so3.vee(A + B + 0.5 * AB + (br(A, AB) + br(B, br(B, A))) / 12.0)
+
+
+# %% ex-differencing-predict wrong: the true angle as the difference of the two angles |k1| - |k2|
+import numpy as np
+
+
+def naive_and_true_deg(k1, k2):
+    k1 = np.asarray(k1, dtype=float)
+    k2 = np.asarray(k2, dtype=float)
+    naive = np.degrees(np.linalg.norm(k1 - k2, axis=-1))
+    true = np.degrees(np.abs(np.linalg.norm(k1, axis=-1) - np.linalg.norm(k2, axis=-1)))
+    return naive, true
+
+
+# %% ex-differencing-predict wrong: the true angle of exp(k1 - k2) (subtract first, then exponentiate)
+import numpy as np
+
+import rotlib as rl
+
+
+def naive_and_true_deg(k1, k2):
+    k1 = np.asarray(k1, dtype=float)
+    k2 = np.asarray(k2, dtype=float)
+    naive = np.degrees(np.linalg.norm(k1 - k2, axis=-1))
+    true = np.degrees(rl.so3.angle_between(np.eye(3), rl.axis_angle.exp(k1 - k2)))
+    return naive, true
+
+
+# %% ex-differencing-predict wrong: radians, not degrees
+import numpy as np
+
+import rotlib as rl
+
+
+def naive_and_true_deg(k1, k2):
+    k1 = np.asarray(k1, dtype=float)
+    k2 = np.asarray(k2, dtype=float)
+    naive = np.linalg.norm(k1 - k2, axis=-1)
+    true = rl.so3.angle_between(rl.axis_angle.exp(k1), rl.axis_angle.exp(k2))
+    return naive, true
+
+
+# %% ex-differencing-predict wrong: the two results in the wrong order
+import numpy as np
+
+import rotlib as rl
+
+
+def naive_and_true_deg(k1, k2):
+    k1 = np.asarray(k1, dtype=float)
+    k2 = np.asarray(k2, dtype=float)
+    naive = np.degrees(np.linalg.norm(k1 - k2, axis=-1))
+    true = np.degrees(rl.so3.angle_between(rl.axis_angle.exp(k1), rl.axis_angle.exp(k2)))
+    return true, naive
+
+
+# %% ex-differencing-predict alternative: the true angle from quaternions, the naive one by hand
+import numpy as np
+
+import rotlib as rl
+
+
+def naive_and_true_deg(k1, k2):
+    k1 = np.asarray(k1, dtype=float)
+    k2 = np.asarray(k2, dtype=float)
+    naive = np.rad2deg(np.sqrt(np.sum((k1 - k2) ** 2, axis=-1)))
+    q1, q2 = rl.quaternion.from_rotvec(k1), rl.quaternion.from_rotvec(k2)
+    return naive, np.rad2deg(rl.quaternion.angle_between(q1, q2))
