@@ -1,4 +1,5 @@
-"""Mutants of chapter 2's exercises (notebooks/02_euler_angles.ipynb): wrong solutions students write, and correct alternatives.
+"""Mutants of chapter 2's exercises (notebooks/02_euler_angles.ipynb):
+wrong solutions students write, and correct alternatives.
 
 Each section replaces one exercise's solution cell. The mutation test runs it
 after the chapter's lesson cells, followed by the canonical check: every

@@ -1,4 +1,5 @@
-"""Mutants of chapter 3's exercises (notebooks/03_gimbal_lock.ipynb): wrong solutions students write, and correct alternatives.
+"""Mutants of chapter 3's exercises (notebooks/03_gimbal_lock.ipynb):
+wrong solutions students write, and correct alternatives.
 
 Each section replaces one exercise's solution cell. The mutation test runs it
 after the chapter's lesson cells, followed by the canonical check: every
@@ -150,7 +151,7 @@ def euler_distance_deg(a1, a2, seq):
     return np.rad2deg(rl.so3.angle_between(R1, R2))
 
 
-# %% ex-gimbal-distance alternative: M = R1 R2^T (a conjugate of R2^T R1: the same angle), sin from the skew entries
+# %% ex-gimbal-distance alternative: M = R1 R2^T (conjugate to R2^T R1, same angle), sin from skew entries
 import numpy as np
 
 import rotlib as rl

@@ -1,4 +1,5 @@
-"""Mutants of chapter 4's exercises (notebooks/04_axis_angle.ipynb): wrong solutions students write, and correct alternatives.
+"""Mutants of chapter 4's exercises (notebooks/04_axis_angle.ipynb):
+wrong solutions students write, and correct alternatives.
 
 Each section replaces one exercise's solution cell. The mutation test runs it
 after the chapter's lesson cells, followed by the canonical check: every
@@ -17,7 +18,9 @@ def rodrigues(axis, angle):
     angle = angle[..., 0]
     kx, ky, kz = k[..., 0], k[..., 1], k[..., 2]
     zero = np.zeros_like(kx)
-    S = np.stack([np.stack([zero, -kz, ky], -1), np.stack([kz, zero, -kx], -1), np.stack([-ky, kx, zero], -1)], -2)
+    S = np.stack([np.stack([zero, -kz, ky], -1),
+                  np.stack([kz, zero, -kx], -1),
+                  np.stack([-ky, kx, zero], -1)], -2)
     return np.eye(3) + np.sin(angle)[..., None, None] * S + (1 - np.cos(angle))[..., None, None] * (S @ S)
 
 
@@ -33,7 +36,9 @@ def rodrigues(axis, angle):
     angle = angle[..., 0]
     kx, ky, kz = k[..., 0], k[..., 1], k[..., 2]
     zero = np.zeros_like(kx)
-    S = np.stack([np.stack([zero, kz, -ky], -1), np.stack([-kz, zero, kx], -1), np.stack([ky, -kx, zero], -1)], -2)
+    S = np.stack([np.stack([zero, kz, -ky], -1),
+                  np.stack([-kz, zero, kx], -1),
+                  np.stack([ky, -kx, zero], -1)], -2)
     return np.eye(3) + np.sin(angle)[..., None, None] * S + (1 - np.cos(angle))[..., None, None] * (S @ S)
 
 
@@ -49,7 +54,9 @@ def rodrigues(axis, angle):
     angle = angle[..., 0]
     kx, ky, kz = k[..., 0], k[..., 1], k[..., 2]
     zero = np.zeros_like(kx)
-    S = np.stack([np.stack([zero, -kz, ky], -1), np.stack([kz, zero, -kx], -1), np.stack([-ky, kx, zero], -1)], -2)
+    S = np.stack([np.stack([zero, -kz, ky], -1),
+                  np.stack([kz, zero, -kx], -1),
+                  np.stack([-ky, kx, zero], -1)], -2)
     return np.eye(3) + np.sin(angle)[..., None, None] * S + (1 - np.cos(angle))[..., None, None] * (S * S)
 
 
@@ -79,7 +86,9 @@ def rodrigues(axis, angle):
     angle = angle[..., 0]
     kx, ky, kz = k[..., 0], k[..., 1], k[..., 2]
     zero = np.zeros_like(kx)
-    S = np.stack([np.stack([zero, -kz, ky], -1), np.stack([kz, zero, -kx], -1), np.stack([-ky, kx, zero], -1)], -2)
+    S = np.stack([np.stack([zero, -kz, ky], -1),
+                  np.stack([kz, zero, -kx], -1),
+                  np.stack([-ky, kx, zero], -1)], -2)
     c, s = np.cos(angle)[..., None, None], np.sin(angle)[..., None, None]
     return c * np.eye(3) + s * S + (1 - c) * np.einsum("...i,...j->...ij", k, k)
 
@@ -167,7 +176,7 @@ def rotvec_from_matrix(R):
     return theta * (-k if k @ skew < 0 else k)
 
 
-# %% ex-axis-angle-log alternative: through the quaternion, largest-pivot (Shepperd) method, then 2 atan2(|v|, w)
+# %% ex-axis-angle-log alternative: via the quaternion (largest-pivot Shepperd method), 2 atan2(|v|, w)
 import numpy as np
 
 
