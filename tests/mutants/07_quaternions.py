@@ -81,7 +81,7 @@ import rotlib as rl
 
 
 def rotate_vector(q, v):
-    """Rotate v by the unit quaternion q with the sandwich Q P Q*."""
+    """Rotate the vectors v by the unit quaternions q (slide 23's rotation), batched."""
     q = np.asarray(q, dtype=float)
     v = np.asarray(v, dtype=float)
     P = np.concatenate([np.zeros(v.shape[:-1] + (1,)), v], axis=-1)
@@ -96,7 +96,7 @@ import rotlib as rl
 
 
 def rotate_vector(q, v):
-    """Rotate v by the unit quaternion q with the sandwich Q P Q*."""
+    """Rotate the vectors v by the unit quaternions q (slide 23's rotation), batched."""
     q = np.asarray(q, dtype=float)
     v = np.asarray(v, dtype=float)
     P = np.concatenate([np.zeros(v.shape[:-1] + (1,)), v], axis=-1)
@@ -111,7 +111,7 @@ import rotlib as rl
 
 
 def rotate_vector(q, v):
-    """Rotate v by the unit quaternion q with the sandwich Q P Q*."""
+    """Rotate the vectors v by the unit quaternions q (slide 23's rotation), batched."""
     q = np.asarray(q, dtype=float)
     v = np.asarray(v, dtype=float)
     P = np.concatenate([v, np.zeros(v.shape[:-1] + (1,))], axis=-1)
@@ -124,7 +124,7 @@ import rotlib as rl
 
 
 def rotate_vector(q, v):
-    """Rotate v by the unit quaternion q with the sandwich Q P Q*."""
+    """Rotate the vectors v by the unit quaternions q (slide 23's rotation), batched."""
     return rl.quaternion.rotate(q, v)
 
 
@@ -133,7 +133,7 @@ import numpy as np
 
 
 def rotate_vector(q, v):
-    """Rotate v by the unit quaternion q with the sandwich Q P Q*."""
+    """Rotate the vectors v by the unit quaternions q (slide 23's rotation), batched."""
     q = np.asarray(q, dtype=float)
     v = np.asarray(v, dtype=float)
     w, u = q[..., :1], q[..., 1:]
