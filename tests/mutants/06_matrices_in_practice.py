@@ -86,7 +86,7 @@ import numpy as np
 
 
 def gram_schmidt(M):
-    """The rotation matrix (determinant +1) that Gram-Schmidt builds from the first two columns of M, batched."""
+    """The rotation (det +1) that Gram-Schmidt builds from the first two columns of M, batched."""
     M = np.asarray(M, dtype=float)
     x = M[..., :, 0] / np.linalg.norm(M[..., :, 0], axis=-1, keepdims=True)
     y = M[..., :, 1] - np.sum(x * M[..., :, 1], axis=-1, keepdims=True) * x
@@ -100,7 +100,7 @@ import numpy as np
 
 
 def gram_schmidt(M):
-    """The rotation matrix (determinant +1) that Gram-Schmidt builds from the first two columns of M, batched."""
+    """The rotation (det +1) that Gram-Schmidt builds from the first two columns of M, batched."""
     M = np.asarray(M, dtype=float)
     x = M[..., 0, :] / np.linalg.norm(M[..., 0, :], axis=-1, keepdims=True)
     y = M[..., 1, :] - np.sum(x * M[..., 1, :], axis=-1, keepdims=True) * x
@@ -114,7 +114,7 @@ import numpy as np
 
 
 def gram_schmidt(M):
-    """The rotation matrix (determinant +1) that Gram-Schmidt builds from the first two columns of M, batched."""
+    """The rotation (det +1) that Gram-Schmidt builds from the first two columns of M, batched."""
     M = np.asarray(M, dtype=float)
     x = M[..., :, 0] / np.linalg.norm(M[..., :, 0], axis=-1, keepdims=True)
     y = M[..., :, 1] / np.linalg.norm(M[..., :, 1], axis=-1, keepdims=True)
@@ -128,7 +128,7 @@ import numpy as np
 
 
 def gram_schmidt(M):
-    """The rotation matrix (determinant +1) that Gram-Schmidt builds from the first two columns of M, batched."""
+    """The rotation (det +1) that Gram-Schmidt builds from the first two columns of M, batched."""
     M = np.asarray(M, dtype=float)
     x = M[..., :, 0] / np.linalg.norm(M[..., :, 0], axis=-1, keepdims=True)
     y = M[..., :, 1] - np.sum(x * M[..., :, 1], axis=-1, keepdims=True) * x
@@ -142,7 +142,7 @@ import numpy as np
 
 
 def gram_schmidt(M):
-    """The rotation matrix (determinant +1) that Gram-Schmidt builds from the first two columns of M, batched."""
+    """The rotation (det +1) that Gram-Schmidt builds from the first two columns of M, batched."""
     M = np.asarray(M, dtype=float)
     Q, R = np.linalg.qr(M[..., :, :2])
     Q = Q * np.sign(np.diagonal(R, axis1=-2, axis2=-1))[..., None, :]

@@ -204,7 +204,7 @@ def nlerp_speed_ratio(theta):
     return 1 / np.cos(theta / 4) ** 2
 
 
-# %% ex-interpolation-nlerp-speed wrong: divides neither difference by its step (2h in the middle, h at the start)
+# %% ex-interpolation-nlerp-speed wrong: divides neither difference by its step (2h, h)
 import numpy as np
 
 import rotlib as rl
@@ -262,7 +262,7 @@ def nlerp_speed_ratio(theta):
     return speed_mid / speed_start
 
 
-# %% ex-interpolation-nlerp-speed alternative: a central difference at t = 0 too (NLERP extends to t < 0), another axis
+# %% ex-interpolation-nlerp-speed alternative: central differences at t = 0 too (NLERP extends to t < 0)
 import numpy as np
 
 import rotlib as rl

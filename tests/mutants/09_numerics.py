@@ -176,7 +176,7 @@ def log_fixed(R):
     return rl.axis_angle.log(R)
 
 
-# %% ex-numerics-logmap-bug alternative: atan2 angle; axis from the skew part below 90°, from the symmetric part above
+# %% ex-numerics-logmap-bug alternative: atan2 angle; axis from the skew part below 90°, above from R + R^T
 import numpy as np
 
 
