@@ -143,7 +143,7 @@ def fmt(
 
     Parameters
     ----------
-    value : array_like, str, None or any object
+    value : array_like, str or None
         What to format. Strings are returned unchanged (so a caller can pass
         a description such as ``"rot_z(90°)"``); objects that are not
         numeric arrays are shown with ``repr``.
@@ -389,8 +389,8 @@ def assert_close(
         (see :func:`call_repr`).
     atol, rtol : float
         Absolute and relative tolerance.
-    inputs : mapping of str to array_like, optional
-        The batch inputs by name. Each one whose leading dimensions are the
+    inputs : dict, optional
+        The batch inputs, argument name to array_like. Each one whose leading dimensions are the
         batch shape is shown at the failing index; others (strings, shared
         inputs) are shown whole.
     core_ndim : int, optional
@@ -482,13 +482,14 @@ def assert_equal(
 
     Parameters
     ----------
-    actual, expected : any
+    actual, expected : array_like or str
         Compared with ``==``; arrays must have the same shape and all entries
         equal. ``True`` and ``np.True_`` are equal, as are ``(3,)`` and ``[3]``.
     call : str
         The call that produced ``actual`` (see :func:`call_repr`).
-    inputs : mapping of str to array_like, optional
-        Batch inputs, shown at the first failing index (see :func:`assert_close`).
+    inputs : dict, optional
+        Batch inputs, argument name to array_like, shown at the first failing
+        index (see :func:`assert_close`).
     core_ndim : int, optional
         Trailing dimensions of one result; 0 (each entry is one result) by default.
 
@@ -599,8 +600,8 @@ def assert_same_rotation(
         The call that produced ``actual`` (see :func:`call_repr`).
     atol : float
         Tolerance on each entry.
-    inputs : mapping of str to array_like, optional
-        Batch inputs, shown at the first failing index.
+    inputs : dict, optional
+        Batch inputs, argument name to array_like, shown at the first failing index.
 
     Raises
     ------
@@ -674,7 +675,7 @@ def case(label: str) -> Iterator[None]:
     """Label the assertions of one case of a loop.
 
     An :class:`AssertionError` raised inside the block is re-raised with
-    ``[label] `` in front of its first line, so a failure says which case of
+    the label in square brackets in front of its first line, so a failure says which case of
     the loop it was. Other exceptions (an error in the code under test) pass
     through unchanged, with the label added as a note where Python supports it.
 
