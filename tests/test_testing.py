@@ -333,3 +333,24 @@ def test_forbidden_blocks_module_and_alias_and_restores():
 def test_forbidden_rejects_what_it_cannot_replace():
     with pytest.raises(ValueError, match="not a module-level function"), forbidden(lambda: 0, rule="x"):
         pass
+
+
+def test_needs_only_numpy_and_rotlib():
+    """The checks run in students' environments: no matplotlib, SciPy, IPython or pytest needed."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "for m in ('matplotlib', 'scipy', 'IPython', 'pytest'):\n"
+        "    sys.modules[m] = None\n"
+        "import numpy as np\n"
+        "from rotlib.testing import assert_close\n"
+        "try:\n"
+        "    assert_close(np.ones(3), np.zeros(3), call='f(x)')\n"
+        "except AssertionError as err:\n"
+        "    print(str(err).splitlines()[0])\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "f(x): expected [0, 0, 0], got [1, 1, 1]"
