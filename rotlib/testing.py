@@ -675,9 +675,13 @@ def case(label: str) -> Iterator[None]:
     """Label the assertions of one case of a loop.
 
     An :class:`AssertionError` raised inside the block is re-raised with
-    the label in square brackets in front of its first line, so a failure says which case of
-    the loop it was. Other exceptions (an error in the code under test) pass
-    through unchanged, with the label added as a note where Python supports it.
+    the label in square brackets in front of its first line, so a failure
+    says which case of the loop it was. Any other exception (the code under
+    test crashed on that case, e.g. a shape error on a batch) becomes an
+    :class:`AssertionError` whose first line is
+    ``[label] raised ValueError: ...``, chained to the original so its
+    traceback is kept. ``NotImplementedError`` (an exercise stub) passes
+    through unchanged.
 
     Parameters
     ----------
@@ -693,16 +697,22 @@ def case(label: str) -> Iterator[None]:
         ...
     AssertionError: [θ = 90°] f(90): expected 90, got 30
     error 60 > atol 1e-12
+    >>> with case("x = 'two'"):
+    ...     int("two")
+    Traceback (most recent call last):
+        ...
+    AssertionError: [x = 'two'] raised ValueError: invalid literal for int() with base 10: 'two'
     """
     try:
         yield
     except AssertionError as err:
         text = str(err) or "assertion failed (no message)"
         raise AssertionError(f"[{label}] {text}") from None
-    except Exception as err:
-        if hasattr(err, "add_note"):
-            err.add_note(f"in case [{label}]")
+    except NotImplementedError:
         raise
+    except Exception as err:
+        first = (str(err).splitlines() or [""])[0]
+        raise AssertionError(f"[{label}] raised {type(err).__name__}: {first}") from err
 
 
 @contextlib.contextmanager

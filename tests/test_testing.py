@@ -300,13 +300,16 @@ def test_case_prefixes_the_first_line():
     assert first_line(ei) == "[θ = 90°] cos(90°): expected 0, got 5"
 
 
-def test_case_gives_bare_assertions_a_message_and_lets_other_errors_through():
+def test_case_gives_bare_assertions_a_message_and_names_crashes():
     with pytest.raises(AssertionError) as ei, case("empty"):
         raise AssertionError()
     assert first_line(ei) == "[empty] assertion failed (no message)"
-    with pytest.raises(NotImplementedError) as ni, case("stub"):
+    with pytest.raises(NotImplementedError, match=r"^Exercise: write the body of f\(\)$"), case("stub"):
         raise NotImplementedError("Exercise: write the body of f()")
-    assert "in case [stub]" in getattr(ni.value, "__notes__", ["in case [stub]"])
+    with pytest.raises(AssertionError) as ei, case("batch of 5"):
+        np.zeros((5, 3)) @ np.zeros((5, 3))
+    assert first_line(ei).startswith("[batch of 5] raised ValueError: matmul")
+    assert isinstance(ei.value.__cause__, ValueError)
     with case("passes"):
         assert_close(1.0, 1.0, call="f()")
 
