@@ -90,6 +90,9 @@ sphinx:
   # and labelled. tests/test_site/ checks that the site makes no third-party request.
   local_extensions:
     offline_site: tools/
+    # [explorers] window.rotlibjs (book/_static/rotlibjs.js) on every page, and each
+    # interactive explorer's script only on the page that embeds it
+    explorers_site: tools/
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.autosummary
