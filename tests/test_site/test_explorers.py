@@ -311,3 +311,28 @@ def test_no_animation_frames_off_screen(page_run):
     ex.page.wait_for_timeout(300)
     assert ex.frames() > frames, "the animation did not resume on-screen"
     ex.finish()
+
+
+def test_explorer_scripts_only_where_used():
+    """rotlibjs.js on every page; explorer code and CSS only on pages with a container."""
+    import re
+
+    from sitekit import SITE_DIR, content_pages
+
+    pages = content_pages()
+    if not pages:
+        require_site(None)
+    container = re.compile(r'class="rotlib-explorer" data-explorer="([a-z]+)"')
+    found = {}
+    for rel in pages:
+        html = (SITE_DIR / rel).read_text(encoding="utf-8")
+        names = set(container.findall(html))
+        scripts = set(re.findall(r'src="[^"]*_static/explorers/([a-z]+)\.js', html))
+        assert re.search(r'src="[^"]*_static/rotlibjs\.js', html), f"{rel}: no rotlibjs.js"
+        if names:
+            found.update({n: rel for n in names})
+            assert scripts == names | {"common"}, f"{rel}: explorers {names}, scripts {scripts}"
+            assert "_static/explorers/explorers.css" in html, f"{rel}: no explorers.css"
+        else:
+            assert not scripts and "explorers.css" not in html, f"{rel}: explorer code on a page without one"
+    assert found == EXPLORERS, f"explorer containers found on {found}, expected {EXPLORERS}"

@@ -35,7 +35,7 @@
       caption: "The body frame rotated by R = exp(input); faint: the identity; grey: the axis.",
     });
     var loop = X.loop(root, draw);
-    ballCv.onresize = bodyCv.onresize = loop.invalidate;
+    ballCv.onresize = bodyCv.onresize = loop.redraw;
     var s = {};
 
     function axisOf() {

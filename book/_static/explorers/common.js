@@ -159,6 +159,11 @@
     }
     var L = {
       invalidate: function () { pending = true; request(); },
+      // after a resize (which clears a canvas): draw at once, so no blank frame is shown
+      redraw: function () {
+        if (visible) { draw(); container.dataset.frames = String(Number(container.dataset.frames) + 1); }
+        else pending = true;
+      },
       play: function (step) { stepFn = step; last = 0; request(); },
       pause: function () { stepFn = null; },
       playing: function () { return !!stepFn; },

@@ -70,7 +70,7 @@
         "Red: outer and inner axes aligned (gimbal lock). Red–green–blue: the body frame.",
     });
     var loop = X.loop(root, draw);
-    cv.onresize = loop.invalidate;
+    cv.onresize = loop.redraw;
     var state = {};
 
     function onSeq() {

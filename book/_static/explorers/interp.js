@@ -89,7 +89,7 @@
     });
     figures.appendChild(legend);
     var loop = X.loop(root, draw);
-    sphere.onresize = chart.onresize = loop.invalidate;
+    sphere.onresize = chart.onresize = loop.redraw;
     var s = {};
 
     function rotations(t) {
