@@ -348,7 +348,7 @@
     return Math.sin(z) / z;
   }
 
-  /** Spherical linear interpolation from q0 (t = 0) to q1 (t = 1), shortest arc by default. */
+  /** Spherical linear interpolation from q0 (t = 0) to q1 (t = 1); t is one number; shortest arc by default. */
   function slerp(q0, q1, t, shortest) {
     var ab = endpoints(q0, q1, t, shortest, "slerp"), a = ab[0], b = ab[1];
     var diff = norm([a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]);
@@ -366,7 +366,7 @@
     return q.map(function (c) { return c / n; });
   }
 
-  /** Normalized linear interpolation from q0 to q1, shortest arc by default. */
+  /** Normalized linear interpolation from q0 to q1 (t one number), shortest arc by default. */
   function nlerp(q0, q1, t, shortest) {
     var ab = endpoints(q0, q1, t, shortest, "nlerp"), a = ab[0], b = ab[1];
     var q = [0, 1, 2, 3].map(function (i) { return (1 - t) * a[i] + t * b[i]; });

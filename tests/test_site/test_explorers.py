@@ -195,6 +195,8 @@ def test_gimbal_lock_explorer(page_run):
     assert ex.value("matrix-diff") < 1e-12, f"the read-back matrix differs by {ex.value('matrix-diff')}"
     assert ex.value("alignment") > 1 - 1e-12, "outer and inner spin axes not aligned at the lock"
     assert ex.root.evaluate("r => r.classList.contains('rx-locked')"), "no visible lock state"
+    status = ex.root.locator('[role="status"]').text_content()
+    assert status == "Gimbal lock", f"screen-reader status at the lock: {status!r}"
     assert ex.root.evaluate(RED_PIXELS_JS) > 200, "the aligned axes are not drawn in red"
     assert ex.canvases() != before, "the drawing did not change at the lock"
     # keyboard at the lock: one step down leaves it

@@ -11,8 +11,8 @@ one ``page.evaluate``. The results are compared with rotlib in Python: the worst
 absolute error must be at most 1e-12, Euler angles must lie in the same ranges, and
 gimbal lock must be found exactly where rotlib warns (``GimbalLockWarning``), with the
 same third angle set to 0. Bad input must throw an error naming the argument, and no
-function may modify its input. The worst errors are written to
-``_build/site-checks/rotlibjs--errors.json``.
+function may modify its input. Each function's worst error and number of inputs are
+written to ``_build/site-checks/rotlibjs--<function>.json``.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import warnings
 
 import numpy as np
 import pytest
-from sitekit import CHECKS, record, require_site
+from sitekit import record, require_site
 
 import rotlib as rl
 
@@ -35,7 +35,6 @@ TESTED = {
     "eulerToMatrix", "matrixToEuler", "gimbalLock", "ratesMatrix", "quatToMatrix",
     "matrixToQuat", "exp", "log", "multiply", "slerp", "nlerp",
 }
-ERRORS: dict[str, dict] = {}
 
 # Runs rotlibjs[name](...args) for each argument list; an exception becomes {error}.
 BATCH_JS = """
@@ -69,9 +68,7 @@ def report(name: str, n: int, err: np.ndarray, inputs: list, extra: dict | None 
     """Record the worst error of one function and assert it is within TOL."""
     err = np.asarray(err, dtype=float).reshape(n, -1).max(axis=1)
     k = int(np.argmax(err))
-    ERRORS[name] = {"inputs": n, "worst_error": float(err[k]), **(extra or {})}
-    CHECKS.mkdir(parents=True, exist_ok=True)
-    record("rotlibjs", "errors", {"functions": ERRORS})
+    record("rotlibjs", name, {"inputs": n, "worst_error": float(err[k]), **(extra or {})})
     assert n >= MIN_INPUTS, f"rotlibjs.{name}: only {n} inputs, need {MIN_INPUTS}"
     assert err[k] <= TOL, (
         f"rotlibjs.{name}{tuple(inputs[k])}: worst error {err[k]:.3g} > {TOL:g} against rotlib"

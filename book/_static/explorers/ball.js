@@ -20,8 +20,10 @@
   X.register("ball", function (root) {
     var controls = el("div", { className: "rx-controls" });
     var figures = el("div", { className: "rx-figures rx-two" });
-    var readout = el("div", { className: "rx-readout", "aria-live": "polite" });
-    root.appendChild(controls); root.appendChild(figures); root.appendChild(readout);
+    var readout = el("div", { className: "rx-readout" });
+    // announced to screen readers only when it changes (not every readout on every step)
+    var status = el("p", { className: "rx-sr", role: "status" });
+    root.appendChild(controls); root.appendChild(figures); root.appendChild(readout); root.appendChild(status);
     var angle = X.slider(controls, { name: "angle", label: "Rotation angle", unit: "°", min: 0, max: 360, step: 1, value: 120, onchange: update });
     var az = X.slider(controls, { name: "azimuth", label: "Axis azimuth", unit: "°", min: -180, max: 180, step: 1, value: 30, onchange: update });
     var elev = X.slider(controls, { name: "elevation", label: "Axis elevation", unit: "°", min: -90, max: 90, step: 1, value: 20, onchange: update });
@@ -60,6 +62,7 @@
       var half = rn / 2, stretch = rn > 0 ? half / Math.sin(half) : 1;
       var same = V.dot(r, k) >= 0 ? "+k" : "−k";
       s = { k: k, input: input, M: M, r: r, ring: ring };
+      X.announce(status, theta > PI ? "Wrapped to the other side of the ball" : "Inside the ball");
       readout.innerHTML = "";
       var rows = [
         ["input", "Input", X.fmt(angle.get(), 0) + "° about k = (" + k.map(function (x) { return X.fmt(x, 3); }).join(", ") + ")", input],

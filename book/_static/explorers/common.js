@@ -258,6 +258,9 @@
     };
   }
 
+  /** Set a status line's text only when it changes (so screen readers hear changes only). */
+  function announce(node, text) { if (node.textContent !== text) node.textContent = text; }
+
   function clear(cv) {
     cv.ctx.clearRect(0, 0, cv.w, cv.h);
   }
@@ -281,7 +284,7 @@
 
   window.RotExplorers = {
     register: register, el: el, fmt: fmt, sci: sci, slider: slider, select: select, checkbox: checkbox,
-    button: button, canvas: canvas, loop: loop, V: V, camera: camera, view: view, clear: clear,
+    button: button, canvas: canvas, loop: loop, announce: announce, V: V, camera: camera, view: view, clear: clear,
   };
   if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", build);
 })();

@@ -46,8 +46,10 @@
   X.register("gimbal", function (root) {
     var controls = el("div", { className: "rx-controls" });
     var figures = el("div", { className: "rx-figures" });
-    var readout = el("div", { className: "rx-readout", "aria-live": "polite" });
-    root.appendChild(controls); root.appendChild(figures); root.appendChild(readout);
+    var readout = el("div", { className: "rx-readout" });
+    // announced to screen readers only when it changes (not every readout on every step)
+    var status = el("p", { className: "rx-sr", role: "status" });
+    root.appendChild(controls); root.appendChild(figures); root.appendChild(readout); root.appendChild(status);
 
     var seqs = R.SEQUENCES;
     var seqSel = X.select(controls, {
@@ -107,6 +109,7 @@
       var near = kappa > 10;
       state = { M: M, rings: rings, locked: locked || kappa > 1e8, near: near };
       root.classList.toggle("rx-locked", state.locked);
+      X.announce(status, state.locked ? "Gimbal lock" : (near ? "Near gimbal lock" : "No gimbal lock"));
       readout.innerHTML = "";
       var rows = [
         ["input", "Input angles", deg.map(function (d) { return X.fmt(d, 1) + "°"; }).join(", "), deg],

@@ -59,8 +59,10 @@
   X.register("interp", function (root) {
     var controls = el("div", { className: "rx-controls rx-grid" });
     var figures = el("div", { className: "rx-figures rx-two" });
-    var readout = el("div", { className: "rx-readout", "aria-live": "polite" });
-    root.appendChild(controls); root.appendChild(figures); root.appendChild(readout);
+    var readout = el("div", { className: "rx-readout" });
+    // announced to screen readers only when it changes (not every readout on every step)
+    var status = el("p", { className: "rx-sr", role: "status" });
+    root.appendChild(controls); root.appendChild(figures); root.appendChild(readout); root.appendChild(status);
     var names = ["yaw", "pitch", "roll"], init = [[0, 0, 0], [160, 20, 50]];
     var ends = [0, 1].map(function (e) {
       return names.map(function (n, k) {
@@ -108,6 +110,7 @@
       s.R1 = R.eulerToMatrix(deg[1].map(toRad), "ZYX");
       s.q0 = R.matrixToQuat(s.R0); s.q1 = R.matrixToQuat(s.R1);
       var dot = s.q0.reduce(function (a, c, i) { return a + c * s.q1[i]; }, 0);
+      X.announce(status, dot < 0 && !shortest.checked ? "Long way round" : "Short way");
       var n = 100, h = 1e-4;
       s.paths = {}; s.speed = {};
       METHODS.forEach(function (m) { s.paths[m.id] = []; s.speed[m.id] = []; });
