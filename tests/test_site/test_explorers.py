@@ -338,3 +338,36 @@ def test_explorer_scripts_only_where_used():
         else:
             assert not scripts and "explorers.css" not in html, f"{rel}: explorer code on a page without one"
     assert found == EXPLORERS, f"explorer containers found on {found}, expected {EXPLORERS}"
+
+
+def test_extension_adds_explorer_files_per_page(monkeypatch):
+    """tools/explorers_site.py: files for the explorers a page embeds, a warning for an unknown one."""
+    import sys
+    from types import SimpleNamespace
+
+    monkeypatch.syspath_prepend(str(Path(__file__).resolve().parents[2] / "tools"))
+    sys.modules.pop("explorers_site", None)
+    import explorers_site as ext
+
+    assert ext.available() == set(EXPLORERS), f"explorer scripts: {ext.available()}"
+    added, warned = [], []
+    record_file = lambda f, **kw: added.append(f)  # noqa: E731
+    app = SimpleNamespace(add_js_file=record_file, add_css_file=record_file)
+    monkeypatch.setattr(ext.logger, "warning", lambda msg, *args: warned.append(msg % args))
+
+    def page(body):
+        added.clear()
+        ext._page(app, "notebooks/x", "page.html", {"body": body}, None)
+        return list(added)
+
+    ball = '<div class="rotlib-explorer" data-explorer="ball" id="explorer-ball"></div>'
+    assert page(ball) == ["explorers/explorers.css", "explorers/common.js", "explorers/ball.js"]
+    assert page("<p>no explorer here</p>") == []
+    assert not warned
+    page('<div class="rotlib-explorer" data-explorer="nope"></div>')
+    assert warned and "nope" in warned[0], f"no warning for an unknown explorer: {warned}"
+    # entries that Jupyter Book may add for every page are taken out again
+    config = SimpleNamespace(html_js_files=["explorers/ball.js", ("x.js", {})],
+                             html_css_files=["explorers/explorers.css"])
+    ext._config_inited(None, config)
+    assert config.html_js_files == [("x.js", {})] and config.html_css_files == []
