@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: book test lint venv clean student bench accuracy site-test
+.PHONY: book test lint venv clean student wheel lab grade bench accuracy site-test
 
 venv: $(STAMP)
 
@@ -24,9 +24,30 @@ $(STAMP): requirements.txt pyproject.toml
 student: $(STAMP)
 	$(BIN)/python tools/exercises.py student --out _build/student notebooks/*.ipynb
 
+## rotlib's wheel into _build/wheel (never committed); the site serves it at
+## downloads/rotlib-<version>-py3-none-any.whl (tools/student_site.py copies it).
+wheel: $(STAMP)
+	rm -rf _build/wheel
+	$(BIN)/python -m pip wheel --quiet --no-deps --no-build-isolation -w _build/wheel .
+
 ## Build the site into _build/html, strictly: any warning or cell error fails.
-book: $(STAMP) student
+## The site's notebook downloads and launch buttons give the student notebooks.
+book: $(STAMP) student wheel
 	$(BIN)/jupyter-book build . -W -n --keep-going
+
+## The student notebooks in JupyterLab (installs requirements-student.txt into .venv
+## on first use; `make book` and `make test` never need JupyterLab).
+lab: $(STAMP) student
+	$(BIN)/python -c "import jupyterlab" 2>/dev/null || $(BIN)/python -m pip install --quiet -r requirements-student.txt
+	$(BIN)/jupyter lab _build/student
+
+## Grade a student's notebooks: make grade SUBMISSION=DIR [REPORT=FILE]
+## (JSON at REPORT, default grade-report.json; the Markdown summary and JUnit XML beside it).
+REPORT ?= grade-report.json
+grade: $(STAMP)
+	@test -n "$(SUBMISSION)" || { echo "usage: make grade SUBMISSION=DIR [REPORT=FILE]" >&2; exit 2; }
+	$(BIN)/python tools/grade.py "$(SUBMISSION)" --report "$(REPORT)" \
+		--markdown "$(basename $(REPORT)).md" --junit "$(basename $(REPORT)).xml" $(GRADE_FLAGS)
 
 ## Run every test: unit, property, oracle and doctests, every notebook (nbmake), and
 ## the built site (tests/test_site: no external asset, internal links and anchors, then

@@ -54,6 +54,11 @@ bibtex_bibfiles:
 #######################################################################################
 # HTML, repository and launch buttons (links only; they work once the repository
 # below is published).
+# repository.url is the ONLY place the course repository is named: the launch
+# buttons, the student notebooks' setup cell and links (tools/exercises.py,
+# tools/student_site.py), binder/ and the publish workflow all derive from it. The
+# published site is html.baseurl when set, else this repository's GitHub Pages
+# address (https://ORG.github.io/REPO/).
 repository:
   url: https://github.com/rotation-course/rotations
   path_to_book: ""
@@ -72,6 +77,9 @@ html:
     hypothesis: false
     utterances: false
 
+# Binder and Colab open the STUDENT notebook (tools/student_site.py rewrites the
+# theme's links): Binder builds binder/ and opens _build/student/NAME.ipynb; Colab
+# opens NAME.ipynb on the branch student-notebooks, which the publish workflow fills.
 launch_buttons:
   notebook_interface: jupyterlab
   binderhub_url: https://mybinder.org
@@ -88,8 +96,11 @@ sphinx:
   # [site tests] tools/offline_site.py: copies MathJax 3 (PyPI django-static-mathjax)
   # into _build/html/_static/mathjax and makes matplotlib animation players offline
   # and labelled. tests/test_site/ checks that the site makes no third-party request.
+  # tools/student_site.py: the site serves only student notebooks (toolbar download,
+  # _downloads), rotlib's wheel in downloads/, launch buttons to the student notebooks.
   local_extensions:
     offline_site: tools/
+    student_site: tools/
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.autosummary

@@ -4,6 +4,10 @@ format: jb-book
 root: book/index
 parts:
   - caption: Course
+    # Chapter numbers come from here (the headings say only "# Title"); exercises are
+    # numbered per chapter, "Exercise 7.3", on the site and in the student notebooks.
+    # Depth 1: the sections carry their own "7.1" in their headings.
+    numbered: 1
     chapters:
       - file: notebooks/01_so3
       - file: notebooks/02_euler_angles

@@ -119,6 +119,7 @@ def read_notebook(path) -> nbformat.NotebookNode:
     except UnicodeDecodeError as err:
         raise ExerciseError(f"{path}: not UTF-8 text (byte {err.start}): is it a notebook?") from None
     try:
+        json.loads(text)
         nb = nbformat.reads(text, as_version=4)
     except json.JSONDecodeError as err:
         raise ExerciseError(

@@ -112,6 +112,8 @@ def _make_shell():
     cfg = Config()
     cfg.HistoryManager.enabled = False
     shell = InteractiveShell.instance(config=cfg)
+    shell.colors = "NoColor"  # plain tracebacks in the report
+    shell.InteractiveTB.set_colors("NoColor")
     shell.run_cell("import matplotlib; matplotlib.use('Agg')", store_history=False, silent=True)
     return shell
 
