@@ -158,7 +158,8 @@ def find_exercises(nb, name: str = "notebook") -> list[Exercise]:
             points = cell.metadata.get("points", 1)
             if isinstance(points, bool) or not isinstance(points, (int, float)) or not points > 0:
                 raise ExerciseError(f"{name}: cell {i}: 'points' must be a positive number, got {points!r}")
-            found.append(Exercise(m.group(1), title.group(2).strip() if title else "", i, points=float(points)))
+            title_text = title.group(2).strip() if title else ""
+            found.append(Exercise(m.group(1), title_text, i, points=float(points)))
             continue
         for role in roles:
             if cell.cell_type != "code":
@@ -308,7 +309,9 @@ def repository_url(root: Path = ROOT) -> str:
     """``repository.url`` of ``_config.yml``: the one place the repository is named."""
     url = (_yaml(root / "_config.yml").get("repository") or {}).get("url", "")
     if not re.match(r"^https://github\.com/[\w.-]+/[\w.-]+/?$", url or ""):
-        raise ExerciseError(f"{root / '_config.yml'}: repository.url must be https://github.com/ORG/REPO, got {url!r}")
+        raise ExerciseError(
+            f"{root / '_config.yml'}: repository.url must be https://github.com/ORG/REPO, got {url!r}"
+        )
     return url.rstrip("/")
 
 
@@ -358,7 +361,7 @@ _TARGET = re.compile(r"^\(([\w.:-]+)\)=\s*$")
 _HEADING = re.compile(r"^(#{1,6})\s+(.*?)\s*#*\s*$")
 
 
-def _scan_labels(docname: str, markdown_cells: list[str], code_cells: list, number: int | None, labels, titles):
+def _scan_labels(docname: str, markdown_cells: list, code_cells: list, number: int | None, labels, titles):
     n_ex = n_fig = 0
     pending = []
     for cell_kind, src in markdown_cells:
@@ -390,8 +393,8 @@ def _scan_labels(docname: str, markdown_cells: list[str], code_cells: list, numb
             if m:
                 labels[m.group(1)] = {"doc": docname, "kind": "exercise", "title": None,
                                       "number": f"{number}.{n_ex}" if number else str(n_ex)}
-        for m in re.finditer(r"^\s*(`{3,}|:{3,})\{(figure|glue:figure)\}.*\n(?:\s*:[\w-]+:.*\n)*?\s*:name:\s*(\S+)",
-                             src, re.M):
+        figure = r"^\s*(`{3,}|:{3,})\{(figure|glue:figure)\}.*\n(?:\s*:[\w-]+:.*\n)*?\s*:name:\s*(\S+)"
+        for m in re.finditer(figure, src, re.M):
             n_fig += 1
             labels[m.group(3)] = {"doc": docname, "kind": "figure", "title": None,
                                   "number": f"{number}.{n_fig}" if number else str(n_fig)}
@@ -413,7 +416,8 @@ def load_course(root: Path = ROOT) -> Course:
                 if c.cell_type == "markdown":
                     cells.append(("md", c.source))
                 elif c.cell_type == "code":
-                    meta = (c.metadata.get("mystnb") or c.metadata.get("myst") or c.metadata).get("figure", {})
+                    meta = c.metadata.get("mystnb") or c.metadata.get("myst") or c.metadata
+                    meta = meta.get("figure", {})
                     if isinstance(meta, dict) and meta.get("name"):
                         cells.append(("figure", meta["name"]))
             _scan_labels(doc, cells, [], number, labels, titles)
@@ -484,9 +488,11 @@ def _role(doc: _Doc, role: str, text: str, where: str) -> str:
         anchor = "" if info.get("page_title") else label
         url = course.page_url(info["doc"], anchor)
         if role == "numref":
-            kind = {"exercise": "Exercise", "figure": "Figure"}.get(info["kind"], "Section")
+            kind = {"exercise": "Exercise", "figure": "Fig."}.get(info["kind"], "Section")
             number = info["number"] or ""
-            shown = explicit.replace("%s", number).replace("{number}", number) if explicit else f"{kind} {number}"
+            shown = f"{kind} {number}"
+            if explicit:
+                shown = explicit.replace("%s", number).replace("{number}", number)
         else:
             shown = explicit or re.sub(r"^\d+(\.\d+)*\.?\s+", "", info.get("title") or label)
         return f"[{shown}]({url})"
@@ -522,7 +528,7 @@ def _inline(doc: _Doc, text: str, where: str) -> str:
 
 def _deflists(lines: list[str]) -> list[str]:
     out = []
-    for i, line in enumerate(lines):
+    for line in lines:
         if line.startswith(": ") and out and out[-1].strip() and not out[-1].startswith((" ", ">", "-", "*")):
             out[-1] = f"**{out[-1].strip()}**"
             out.append("")
@@ -649,7 +655,8 @@ def make_student(nb, name: str = "notebook", course: Course | None = None, docna
             )
         elif cell.cell_type == "markdown":
             src = cell.source
-            if re.fullmatch(r"\s*(`{3,}|:{3,})\{solution-(start|end)\}[^\n]*(\n\s*:[\w-]+:.*)*\n\s*\1\s*", src):
+            marker = r"\s*(`{3,}|:{3,})\{solution-(start|end)\}[^\n]*(\n\s*:[\w-]+:.*)*\n\s*\1\s*"
+            if re.fullmatch(marker, src):
                 continue
             ex = by_prompt.get(i)
             text = myst_to_markdown(src, doc, where, ex.number if ex else None)
@@ -686,7 +693,9 @@ def make_student(nb, name: str = "notebook", course: Course | None = None, docna
     return student
 
 
-def exercise_numbers(nb, name: str, course: Course | None = None, docname: str | None = None) -> list[Exercise]:
+def exercise_numbers(
+    nb, name: str, course: Course | None = None, docname: str | None = None
+) -> list[Exercise]:
     """The exercises of a source notebook with their numbers ("7.3") filled in."""
     course = course or load_course()
     docname = docname or _docname_of(Path(name), course)

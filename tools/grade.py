@@ -112,8 +112,10 @@ def _make_shell():
     cfg = Config()
     cfg.HistoryManager.enabled = False
     shell = InteractiveShell.instance(config=cfg)
-    shell.colors = "NoColor"  # plain tracebacks in the report
-    shell.InteractiveTB.set_colors("NoColor")
+    try:  # plain tracebacks in the report (IPython 9 calls the scheme "nocolor", 8 "NoColor")
+        shell.colors = "nocolor"
+    except Exception:  # noqa: BLE001
+        shell.colors = "NoColor"
     shell.run_cell("import matplotlib; matplotlib.use('Agg')", store_history=False, silent=True)
     return shell
 
@@ -145,7 +147,8 @@ class _CappedStream:
         return False
 
     def text(self):
-        return "".join(self.parts) + (f"\n[... {self.dropped} characters of output dropped]" if self.dropped else "")
+        dropped = f"\n[... {self.dropped} characters of output dropped]" if self.dropped else ""
+        return "".join(self.parts) + dropped
 
 
 def _close_figures(shell):
@@ -289,7 +292,8 @@ def work_chapter(source: Path, candidates: dict[str, list[list[str]]], timeout: 
         if not (res.success and res2.success):
             err = res.error_before_exec or res.error_in_exec or res2.error_before_exec or res2.error_in_exec
             out["lesson_errors"].append(
-                f"{source.name}: the reference solution of {ex.label} fails its check: {exception_message(err)}"
+                f"{source.name}: the reference solution of {ex.label} fails its check: "
+                f"{exception_message(err)}"
             )
     return out
 
@@ -520,8 +524,9 @@ def parse_mutants(path: Path, labels: set[str] | None = None) -> list[Mutant]:
         tree = ast.parse(text)
     except SyntaxError as err:
         raise MutantError(f"{path}:{err.lineno}: syntax error: {err.msg}") from None
-    if not (tree.body and isinstance(tree.body[0], ast.Expr) and isinstance(
-            getattr(tree.body[0], "value", None), ast.Constant) and isinstance(tree.body[0].value.value, str)):
+    head = tree.body[0] if tree.body else None
+    if not (isinstance(head, ast.Expr) and isinstance(head.value, ast.Constant)
+            and isinstance(head.value.value, str)):
         raise MutantError(f"{path}: must start with a module docstring saying what the file is")
     doc_end = tree.body[0].end_lineno
     mutants: list[Mutant] = []
@@ -555,7 +560,8 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("submission", type=Path, help="folder of the student's filled student notebooks")
     p.add_argument("--report", type=Path, help="write the JSON report here")
-    p.add_argument("--markdown", type=Path, help="write the Markdown summary here (e.g. $GITHUB_STEP_SUMMARY)")
+    p.add_argument("--markdown", type=Path,
+                   help="write the Markdown summary here (e.g. $GITHUB_STEP_SUMMARY)")
     p.add_argument("--junit", type=Path, help="write JUnit XML here (one test case per exercise)")
     p.add_argument("--timeout", type=float, default=60.0, help="seconds per exercise (default 60)")
     p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="chapters graded at once")

@@ -28,7 +28,6 @@ def vee(S):
 
 
 # %% ex-so3-hat-vee wrong: vee reads three entries instead of the skew part
-import numpy as np
 
 
 def hat(v):
@@ -48,7 +47,6 @@ def vee(S):
 
 
 # %% ex-so3-hat-vee alternative: hat from the Levi-Civita symbol with einsum
-import numpy as np
 
 
 def hat(v):
