@@ -44,8 +44,9 @@ lab: $(STAMP) student
 ## Grade a student's notebooks: make grade SUBMISSION=DIR [REPORT=FILE]
 ## (JSON at REPORT, default grade-report.json; the Markdown summary and JUnit XML beside it).
 REPORT ?= grade-report.json
-grade: $(STAMP)
+grade:
 	@test -n "$(SUBMISSION)" || { echo "usage: make grade SUBMISSION=DIR [REPORT=FILE]" >&2; exit 2; }
+	@$(MAKE) --no-print-directory venv
 	$(BIN)/python tools/grade.py "$(SUBMISSION)" --report "$(REPORT)" \
 		--markdown "$(basename $(REPORT)).md" --junit "$(basename $(REPORT)).xml" $(GRADE_FLAGS)
 
