@@ -19,8 +19,10 @@ one place only, ``repository.url`` of ``_config.yml``; everything here derives f
      (``binder/postBuild`` installs rotlib and writes the student notebooks there);
    - Colab: ``https://colab.research.google.com/github/ORG/REPO/blob/student-notebooks/NAME.ipynb``
      (the publish workflow pushes ``_build/student/*.ipynb`` to the branch ``student-notebooks``).
-4. **Exercise numbers.** ``{numref}`` to an exercise renders as "Exercise 7.3" (its
-   number in the chapter), as the exercise's own title does.
+Exercise numbers per chapter ("Exercise 7.3") need no code here: ``_toc.yml`` numbers
+the Course part and sphinx-exercise numbers each exercise within its chapter, in its
+title and in ``{numref}`` (tests/test_student_site.py checks that the student
+notebooks say the same).
 """
 
 from __future__ import annotations
