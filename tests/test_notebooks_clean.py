@@ -32,7 +32,8 @@ FIGURE_CALL = re.compile(
     r"|\brl\.plotting\.\w+|\brotlib\.plotting\.\w+"
 )
 ANIMATION_CALL = re.compile(r"\bto_jshtml\s*\(")
-TITLE = re.compile(r"^# \d+\. \S", re.MULTILINE)
+# "# Title": _toc.yml numbers the chapters ("7. Quaternions" on the site), so no number here
+TITLE = re.compile(r"^# (?!\d+\.\s)\S", re.MULTILINE)
 LABEL = re.compile(r"^\(ch-[a-z0-9-]+\)=\s*$", re.MULTILINE)
 EXERCISE = re.compile(r"```\{exercise\}[^\n]*\n:label: (?P<label>ex-[\w-]+)")
 SOLUTION_START = re.compile(r"```\{solution-start\} (?P<label>ex-[\w-]+)\s*\n:class: dropdown")
@@ -67,7 +68,7 @@ def _check_header(nb) -> list[str]:
         return ["no markdown cells"]
     first = markdown[0]
     if not TITLE.search(first):
-        problems.append('first markdown cell has no "# N. Title" heading')
+        problems.append('first markdown cell has no "# Title" heading (no number: the toc numbers chapters)')
     if not LABEL.search(first):
         problems.append('first markdown cell has no "(ch-<slug>)=" target label')
     if not any("Slides covered" in m for m in markdown[:2]):
@@ -220,7 +221,7 @@ def _good_notebook():
         "language": "python",
     }
     cells = [
-        nbf.new_markdown_cell("(ch-demo)=\n# 1. Demo\n\n**Slides covered:** 2 of *Four different ways*"),
+        nbf.new_markdown_cell("(ch-demo)=\n# Demo\n\n**Slides covered:** 2 of *Four different ways*"),
         nbf.new_code_cell("%matplotlib inline\nimport numpy as np\nrng = np.random.default_rng(1)"),
     ]
     fig = nbf.new_code_cell("import matplotlib.pyplot as plt\nplt.plot([0, 1])\nplt.show()")
@@ -270,7 +271,7 @@ def test_checker_flags_outputs_and_execution_counts(tmp_path):
 
 def test_checker_flags_missing_structure(tmp_path):
     nb = _good_notebook()
-    nb.cells[0].source = "# Demo\n\nno slides here"
+    nb.cells[0].source = "# 1. Demo\n\nno slides here"
     del nb.cells[2].metadata["mystnb"]["image"]
     # drop the last exercise's check cell
     last_check = max(i for i, c in enumerate(nb.cells) if "check" in _tags(c))
