@@ -332,3 +332,32 @@ def test_exit_status_is_zero_whatever_the_score_unless_fail_incomplete(tmp_path)
     assert all(r["status"] == "missing" for r in data["exercises"])
     proc, _ = _grade_cli(tmp_path / "sub", tmp_path, "--fail-incomplete")
     assert proc.returncode == 1
+
+
+def test_points_come_from_the_exercise_cell(tmp_path):
+    """An exercise cell's metadata "points" sets its weight (default 1)."""
+    src = tmp_path / "src"
+    src.mkdir()
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell("import numpy as np")]
+    for label, name, points in (("ex-one", "f", None), ("ex-two", "g", 2)):
+        prompt = nbformat.v4.new_markdown_cell(f"```{{exercise}} {name}\n:label: {label}\n\nDo {name}.\n```")
+        prompt.metadata["tags"] = ["exercise"]
+        if points:
+            prompt.metadata["points"] = points
+        sol = nbformat.v4.new_code_cell(f'def {name}(x):\n    """Twice x."""\n    return 2 * x\n')
+        sol.metadata["tags"] = ["solution"]
+        check = f"assert {name}(3) == 6, '{name}(3): expected 6, got %r' % {name}(3)\n"
+        chk = nbformat.v4.new_code_cell(check)
+        chk.metadata["tags"] = ["check"]
+        nb.cells += [prompt, sol, chk]
+    nbformat.write(nb, src / "01_so3.ipynb")
+    student = ex.make_student(nb, "notebooks/01_so3.ipynb")
+    _solution_cell(student, "ex-two").source = nb.cells[5].source
+    (tmp_path / "sub").mkdir()
+    nbformat.write(student, tmp_path / "sub" / "01_so3.ipynb")
+    results = grade.grade(tmp_path / "sub", timeout=20, source_dir=src)
+    data = grade.report_json(results)
+    assert [(r["number"], r["status"], r["points"], r["max_points"]) for r in data["exercises"]] == [
+        ("1.1", "failed", 0.0, 1.0), ("1.2", "passed", 2.0, 2.0)]
+    assert (data["score"], data["max_score"]) == (2.0, 3.0)
