@@ -596,3 +596,176 @@ def angle_between(p, q) -> np.ndarray:
     d = np.einsum("...i,...i->...", p, q)
     q = np.where((d < 0)[..., None], -q, q)
     return 4.0 * np.arctan2(norm(p - q), norm(p + q))
+
+
+# ---------------------------------------------------------------------------
+# Averaging (chapter 11) and kinematics (chapter 10)
+# ---------------------------------------------------------------------------
+
+from . import _sets  # noqa: E402
+from ._kernels import kinematics as _kinematics  # noqa: E402
+from ._kernels import mean as _mean_kernels  # noqa: E402
+
+__all__ += ["mean", "integrate"]
+
+
+def mean(q, weights=None) -> np.ndarray:
+    r"""Chordal L2 mean of a set of unit quaternions (Markley's method).
+
+    The unit quaternion maximizing :math:`\bar q^\top K \bar q` with
+
+    .. math::
+
+       K = \sum_i w_i\, q_i q_i^\top \qquad (4 \times 4),
+
+    i.e. the eigenvector of :math:`K` of the largest eigenvalue. Each term is
+    unchanged by :math:`q_i \to -q_i`, so the mean does not depend on the sign
+    of any input (the component-wise average does). Because
+    :math:`\lVert R(p) - R(q)\rVert_F^2 = 8\,(1 - (p \cdot q)^2)`, this is the
+    same rotation as :func:`rotlib.so3.mean`, the projection of the mean
+    matrix onto SO(3), and the one SciPy's ``Rotation.mean`` returns.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., n, 4)
+        A set of ``n >= 1`` quaternions ``(w, x, y, z)`` along axis ``-2``
+        (normalized first; a zero quaternion raises). Leading dimensions are
+        independent sets.
+    weights : array_like, shape (n,) or (..., n), optional
+        Non-negative weights (any scale). Default: equal weights.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        The mean as a canonical unit quaternion (:math:`w \ge 0`, see
+        :func:`canonical`).
+
+    Raises
+    ------
+    ValueError
+        If ``q`` is empty or has no set axis, contains a zero quaternion, the
+        weights are invalid, or the mean is not unique (the two largest
+        eigenvalues of :math:`K` are equal, e.g. for the identity and a
+        half-turn with equal weights).
+
+    References
+    ----------
+    F. L. Markley, Y. Cheng, J. L. Crassidis, Y. Oshman, "Averaging
+    quaternions", *J. Guidance, Control, and Dynamics* 30(4), 2007, 1193-1197.
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> qs = rl.quaternion.from_axis_angle([0, 0, 1], np.radians([10.0, 20.0, 30.0]))
+    >>> qs[1] = -qs[1]                       # the same rotation: the mean is unchanged
+    >>> m = rl.quaternion.mean(qs)
+    >>> float(np.degrees(rl.quaternion.to_axis_angle(m)[1]))  # doctest: +ELLIPSIS
+    20.0...
+    """
+    q = as_quaternion(q, "q")
+    n = _sets.set_size(q, "q", (4,), "quaternions")
+    w = _sets.normalized_weights(weights, n, q.shape[:-2], "q")
+    out, gap = _mean_kernels.quaternion_mean(q, w)
+    bad = gap <= _mean_kernels.GAP_TOL
+    if bad.any():
+        where = ""
+        if bad.ndim:
+            idx = tuple(int(i) for i in np.unravel_index(int(np.argmax(bad)), bad.shape))
+            where = f" (set at batch index {idx})"
+        raise ValueError(
+            f"the mean of q is not unique{where}: the two largest eigenvalues of "
+            "sum w_i q_i q_i^T are equal, as for rotations spread evenly over a half-turn"
+        )
+    return _canonical_unit(out)
+
+
+def integrate(q0, omega_body, dt) -> np.ndarray:
+    r"""Integrate body angular rates: orientations after each fixed step.
+
+    Quaternion kinematics :math:`\dot q = \tfrac12\, q \otimes (0, \omega_b)`,
+    with the body rate held constant over each step (zero-order hold), has
+    the exact step
+
+    .. math::
+
+       q_{k+1} = q_k \otimes \exp\!\big(\tfrac12\,\omega_k \Delta t_k\big),
+       \qquad
+       \exp(v) = \Big(\cos\lVert v\rVert,\ \frac{v}{\lVert v\rVert}\sin\lVert v\rVert\Big),
+
+    so a constant rate is integrated without any error beyond rounding,
+    whatever the step (compare the first-order step
+    :math:`q_{k+1} = q_k + \tfrac12 q_k \otimes \omega_k \Delta t`, whose error
+    grows with :math:`\Delta t`). The body rate multiplies on the **right**;
+    a rate given in the space (world) frame, :math:`\omega_s = R\,\omega_b`,
+    would multiply on the left (Solà 2017, section 4.6).
+
+    The running products are computed by a vectorized parallel prefix scan
+    (about :math:`\log_2 n` passes, renormalized after each), so long
+    trajectories keep unit norm and a few-ulp accuracy.
+
+    Parameters
+    ----------
+    q0 : array_like, shape (4,) or (..., 4)
+        Initial orientation(s) (normalized first).
+    omega_body : array_like, shape (..., n, 3)
+        Body-frame angular velocity (rad/s) during each of the ``n`` steps;
+        leading dimensions are independent trajectories and broadcast
+        against those of ``q0``.
+    dt : float or array_like, shape (..., n)
+        Step length(s) in seconds (finite; a negative step integrates
+        backwards).
+
+    Returns
+    -------
+    ndarray, shape (..., n + 1, 4)
+        ``q0`` followed by the orientation after each step (unit
+        quaternions; signs follow the product, not canonicalized).
+
+    Raises
+    ------
+    ValueError
+        For wrong shapes, non-finite values, a zero ``q0``, or ``dt`` that
+        does not broadcast against the ``n`` steps.
+
+    References
+    ----------
+    J. Solà, "Quaternion kinematics for the error-state Kalman filter",
+    arXiv:1711.02508, 2017, sections 4.6 and 5.
+
+    Examples
+    --------
+    Ten steps of 0.1 s at 90°/s about the body z axis: a quarter turn.
+
+    >>> import numpy as np, rotlib as rl
+    >>> omega = np.tile([0.0, 0.0, np.pi / 2], (10, 1))
+    >>> q = rl.quaternion.integrate(rl.quaternion.identity(), omega, 0.1)
+    >>> q.shape
+    (11, 4)
+    >>> float(np.degrees(rl.quaternion.angle_between(q[-1], rl.quaternion.identity())))
+    90.0
+    """
+    q0 = as_quaternion(q0, "q0")
+    w = as_array(omega_body, "omega_body", (3,))
+    if w.ndim < 2:
+        raise ValueError(
+            f"omega_body must have shape (..., n, 3), one rate per step, got shape {w.shape}"
+        )
+    step = as_array(dt, "dt")
+    try:
+        step = np.broadcast_to(step, np.broadcast_shapes(step.shape, w.shape[:-1]))
+    except ValueError:
+        raise ValueError(
+            f"dt must be a number or have shape (..., {w.shape[-2]}) to match the "
+            f"{w.shape[-2]} steps of omega_body, got shape {step.shape}"
+        ) from None
+    if w.shape[-2] == 0:
+        batch = np.broadcast_shapes(q0.shape[:-1], w.shape[:-2])
+        return np.broadcast_to(q0[..., None, :], batch + (1, 4)).copy()
+    try:
+        np.broadcast_shapes(q0.shape[:-1], w.shape[:-2])
+    except ValueError:
+        raise ValueError(
+            f"q0 has batch shape {q0.shape[:-1]}, which does not broadcast against the "
+            f"trajectory shape {w.shape[:-2]} of omega_body"
+        ) from None
+    return _kinematics.integrate(q0, w * step[..., None])

@@ -447,3 +447,182 @@ def random(size=None, rng=None) -> np.ndarray:
     q = np.where(n > 0, q / np.where(n > 0, n, 1.0), np.array([1.0, 0.0, 0.0, 0.0]))
     return _to_matrix_unit(q)
 
+
+
+# ---------------------------------------------------------------------------
+# Averaging and fitting (chapter 11)
+# ---------------------------------------------------------------------------
+
+from . import _sets  # noqa: E402
+from ._kernels import mean as _mean_kernels  # noqa: E402
+
+__all__ += ["mean", "align_vectors"]
+
+
+def _where(bad: np.ndarray) -> str:
+    """`` at index (i, ...)`` for the first True of a batch mask, or ``""`` for one set."""
+    if bad.ndim == 0:
+        return ""
+    idx = tuple(int(i) for i in np.unravel_index(int(np.argmax(bad)), bad.shape))
+    return f" (set at batch index {idx})"
+
+
+def mean(R, weights=None) -> np.ndarray:
+    r"""Chordal L2 mean of a set of rotation matrices.
+
+    The rotation closest, in the sum of squared Frobenius distances, to the
+    given ones:
+
+    .. math::
+
+       \bar R = \operatorname*{arg\,min}_{R \in SO(3)} \sum_i w_i \lVert R - R_i \rVert_F^2
+              = \Pi_{SO(3)}\Big(\sum_i w_i R_i\Big),
+
+    the projection of the weighted arithmetic mean :math:`M` onto SO(3): with
+    :math:`M = U \Sigma V^\top`,
+    :math:`\bar R = U \operatorname{diag}(1, 1, \det U V^\top) V^\top`. It is the
+    same rotation as :func:`rotlib.quaternion.mean` (Markley's eigenvector
+    method), because :math:`\lVert R(p) - R(q)\rVert_F^2 = 8\,(1 - (p\cdot q)^2)`,
+    and the one SciPy's ``Rotation.mean`` returns. It is not the geodesic
+    (Karcher) mean, which minimizes squared *angles*; for rotations within a
+    few tens of degrees of each other the two differ by a small fraction of
+    the spread (Hartley et al. 2013).
+
+    Parameters
+    ----------
+    R : array_like, shape (..., n, 3, 3)
+        A set of ``n >= 1`` rotation matrices along axis ``-3``; leading
+        dimensions are independent sets.
+    weights : array_like, shape (n,) or (..., n), optional
+        Non-negative weights (any scale; they are divided by their sum).
+        Default: equal weights.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        The mean rotation of each set.
+
+    Raises
+    ------
+    ValueError
+        If ``R`` is empty, has no set axis, or holds a non-rotation; if the
+        weights are negative, sum to zero, or do not match ``n``; or if the
+        mean is not unique (e.g. two rotations by :math:`\pi` about
+        perpendicular axes: :math:`M` then has rank 1).
+
+    References
+    ----------
+    R. Hartley, J. Trumpf, Y. Dai, H. Li, "Rotation averaging",
+    *International Journal of Computer Vision* 103, 2013, section 5.
+    F. L. Markley, Y. Cheng, J. L. Crassidis, Y. Oshman, "Averaging
+    quaternions", *J. Guidance, Control, and Dynamics* 30(4), 2007.
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> Rs = rl.so3.rot_z(np.radians([10.0, 20.0, 30.0]))
+    >>> bool(np.allclose(rl.so3.mean(Rs), rl.so3.rot_z(np.radians(20.0))))
+    True
+    """
+    R = as_rotation_matrix(R, "R")
+    n = _sets.set_size(R, "R", (3, 3), "rotation matrices")
+    w = _sets.normalized_weights(weights, n, R.shape[:-3], "R")
+    out, gap = _mean_kernels.matrix_mean(R, w)
+    bad = gap <= _mean_kernels.GAP_TOL
+    if bad.any():
+        raise ValueError(
+            f"the chordal mean of R is not unique{_where(bad)}: the weighted mean matrix "
+            "is (nearly) rank-deficient, as for rotations spread evenly over a half-turn; "
+            "no rotation is closer to all of them than the others"
+        )
+    return out
+
+
+def align_vectors(a, b, weights=None):
+    r"""The rotation that best maps the vectors ``b`` onto ``a`` (Wahba's problem).
+
+    .. math::
+
+       R = \operatorname*{arg\,min}_{R \in SO(3)} \sum_i w_i \lVert a_i - R\, b_i \rVert^2,
+       \qquad
+       \text{rmsd} = \Big(\frac{\sum_i w_i \lVert a_i - R b_i\rVert^2}{\sum_i w_i}\Big)^{1/2}.
+
+    Solved by the SVD of :math:`B = \sum_i w_i a_i b_i^\top = U \Sigma V^\top`:
+    :math:`R = U \operatorname{diag}(1, 1, \det U V^\top) V^\top` (Kabsch 1976,
+    with the determinant correction that excludes reflections). The argument
+    order is SciPy's (``Rotation.align_vectors(a, b)``: ``a ≈ R @ b``). SciPy
+    returns the root *sum* of squares :math:`\text{rssd} = \text{rmsd}\,
+    (\sum_i w_i)^{1/2}`; this function returns the root *mean* square.
+
+    One pair (``n = 1``) has no unique best rotation; the smallest one, about
+    :math:`b \times a`, is returned (for exactly opposite vectors the axis is
+    :math:`\hat b \times e_k`, :math:`e_k` the coordinate axis of the smallest
+    :math:`|b_k|`).
+
+    Parameters
+    ----------
+    a, b : array_like, shape (..., n, 3)
+        Vectors in the two frames, row ``i`` of ``a`` paired with row ``i``
+        of ``b``; the points need not be centred (for point clouds, subtract
+        the centroids first).
+    weights : array_like, shape (n,) or (..., n), optional
+        Non-negative weights (any scale). Default: equal weights.
+
+    Returns
+    -------
+    R : ndarray, shape (..., 3, 3)
+    rmsd : ndarray, shape (...)
+        The weighted root-mean-square residual :math:`|a_i - R b_i|`.
+
+    Raises
+    ------
+    ValueError
+        If the shapes differ or are not (..., n, 3), the set is empty, the
+        weights are invalid, a single pair contains a zero vector, or (n >= 2)
+        the rotation is not unique: all vectors with positive weight parallel
+        to one line (or zero), which leaves the rotation about that line free.
+
+    References
+    ----------
+    G. Wahba, "A least squares estimate of satellite attitude", *SIAM Review*
+    7(3), 1965, p. 409. W. Kabsch, "A solution for the best rotation to
+    relate two sets of vectors", *Acta Crystallographica* A32, 1976, 922-923.
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> b = np.eye(3)
+    >>> a = b @ rl.so3.rot_z(np.pi / 2).T          # a_i = R_z(90°) b_i
+    >>> R, rmsd = rl.so3.align_vectors(a, b)
+    >>> bool(np.allclose(R, rl.so3.rot_z(np.pi / 2))), bool(rmsd < 1e-15)
+    (True, True)
+    """
+    a = as_array(a, "a", (3,))
+    b = as_array(b, "b", (3,))
+    if a.shape != b.shape:
+        raise ValueError(
+            f"a and b must have the same shape (..., n, 3), got {a.shape} and {b.shape}"
+        )
+    n = _sets.set_size(a, "a", (3,), "vectors")
+    w = _sets.normalized_weights(weights, n, a.shape[:-2], "a")
+    if n == 1:
+        na = np.linalg.norm(a[..., 0, :], axis=-1)
+        nb = np.linalg.norm(b[..., 0, :], axis=-1)
+        if (na == 0).any() or (nb == 0).any():
+            which = "a" if (na == 0).any() else "b"
+            raise ValueError(
+                f"{which} is a zero vector: a single pair with a zero vector fixes no rotation"
+            )
+        R = _mean_kernels.minimal_rotation(a[..., 0, :], b[..., 0, :])
+    else:
+        R, gap = _mean_kernels.wahba(a, b, w)
+        bad = gap <= _mean_kernels.GAP_TOL
+        if bad.any():
+            raise ValueError(
+                f"the rotation aligning b with a is not unique{_where(bad)}: the vectors with "
+                "positive weight are all parallel to one line (or zero), so any rotation "
+                "about that line fits equally well; give at least two non-parallel pairs"
+            )
+    res = a - np.einsum("...ij,...nj->...ni", R, b)
+    rmsd = np.sqrt(np.einsum("...n,...n->...", w, np.einsum("...i,...i->...", res, res)))
+    return R, rmsd
