@@ -400,6 +400,105 @@ def run_slerp(table, rng):
         table.add("interpolate.slerp", set_name, rl_e, sp_e, labels, "quat")
 
 
+# ---------------------------------------------------------------------------
+# Means, alignment and integration (chapters 10 and 11)
+# ---------------------------------------------------------------------------
+
+
+def mp_project(B):
+    """Nearest rotation to the exact 3x3 matrix B (list of mp rows): U diag(1, 1, d) V."""
+    U, _, V = mp.svd_r(mp.matrix(B))
+    d = mp.sign(mp.det(U) * mp.det(V))
+    D = mp.diag([1, 1, d if d != 0 else 1])
+    R = U * D * V
+    return [[R[i, j] for j in range(3)] for i in range(3)]
+
+
+def mp_quat_mean(qs, w):
+    """Dominant eigenvector of sum w_i q_i q_i^T (q_i normalized), exact."""
+    qn = [mp_normalize(q) for q in qs]
+    K = mp.matrix(4, 4)
+    for qi, wi in zip(qn, w, strict=True):
+        for i in range(4):
+            for j in range(4):
+                K[i, j] += M(wi) * qi[i] * qi[j]
+    E, Q = mp.eigsy(K)
+    k = max(range(4), key=lambda i: E[i])
+    return [Q[i, k] for i in range(4)]
+
+
+def run_mean_align_integrate(table, rng):
+    """Means, Wahba/Kabsch and integration against exact mpmath solutions of the float inputs.
+
+    These are conditioned problems, not conversions: a backward-stable method
+    (one whose result is exact for inputs perturbed by a few ulps) has errors up
+    to about eps / gap, where gap is the relative spectral gap of the summed
+    matrix (small for widely spread rotations or nearly collinear vectors), and
+    integrating n steps of a constant rate accumulates the rounding of omega * dt
+    n times. Rows above the 2e-15 target here are that, at SciPy's level.
+    """
+    for set_name, spread in [("clusters, spread 1e-8 rad", 1e-8), ("clusters, spread 0.1 rad", 0.1),
+                             ("clusters, spread 1 rad", 1.0)]:
+        rl_q, sp_q, rl_R, sp_R, labels = [], [], [], [], []
+        for _ in range(8):
+            n = int(rng.integers(2, 12))
+            c = rng.standard_normal(4)
+            c /= np.linalg.norm(c)
+            q = rl.quaternion.multiply(c, rl.quaternion.from_rotvec(spread * rng.standard_normal((n, 3))))
+            q *= rng.choice([-1.0, 1.0], size=(n, 1))
+            w = rng.uniform(0.1, 1.0, n)
+            w_ref = [M(x) / mp.fsum(M(y) for y in w) for x in w]
+            ref = mp_quat_mean(q, w_ref)
+            rl_q.append(quat_err(rl.quaternion.mean(q, w), ref))
+            sp_q.append(quat_err(_sp_quat(q).mean(w).as_quat(scalar_first=True), ref))
+            # the matrix mean from the float64 matrices (exact inputs), against the exact projection
+            R_in = rl.quaternion.to_matrix(q)
+            B = [[mp.fsum(wi * M(Ri[i][j]) for wi, Ri in zip(w_ref, R_in, strict=True))
+                  for j in range(3)] for i in range(3)]
+            R_ref = mp_project(B)
+            rl_R.append(mat_err(rl.so3.mean(R_in, w), R_ref))
+            sp_R.append(mat_err(Rotation.from_matrix(R_in).mean(w).as_matrix(), R_ref))
+            labels.append(f"q={q.tolist()}, w={w.tolist()}")
+        table.add("quaternion.mean", set_name, rl_q, sp_q, labels, "quat")
+        table.add("so3.mean", set_name, rl_R, sp_R, labels, "entry")
+    for set_name, noise in [("exact pairs", 0.0), ("noise 1e-3", 1e-3), ("noise 0.3", 0.3)]:
+        rl_e, sp_e, labels = [], [], []
+        for _ in range(8):
+            n = int(rng.integers(3, 20))
+            R_true = rl.so3.random(rng=rng)
+            b = rng.standard_normal((n, 3))
+            a = b @ R_true.T + noise * rng.standard_normal((n, 3))
+            w = rng.uniform(0.1, 1.0, n)
+            B = [[mp.fsum(M(wk) * M(a[k][i]) * M(b[k][j]) for k, wk in enumerate(w))
+                  for j in range(3)] for i in range(3)]
+            ref = mp_project(B)
+            rl_e.append(mat_err(rl.so3.align_vectors(a, b, w)[0], ref))
+            sp_e.append(mat_err(Rotation.align_vectors(a, b, w)[0].as_matrix(), ref))
+            labels.append(f"a={a.tolist()}, b={b.tolist()}, w={w.tolist()}")
+        table.add("so3.align_vectors", set_name, rl_e, sp_e, labels, "entry")
+    # integration: rotlib's prefix scan against the exact product of exact increments;
+    # the SciPy column composes Rotation.from_rotvec(omega dt) step by step
+    for set_name, n, constant in [("constant rate, 1000 steps", 1000, True),
+                                  ("random rates, 1000 steps", 1000, False)]:
+        rl_e, sp_e, labels = [], [], []
+        for _ in range(3):
+            q0 = rng.standard_normal(4)
+            q0 /= np.linalg.norm(q0)
+            omega = np.tile(rng.standard_normal(3), (n, 1)) if constant else rng.standard_normal((n, 3))
+            dt = 0.01
+            got = rl.quaternion.integrate(q0, omega, dt)
+            sp = Rotation.from_quat(q0, scalar_first=True)
+            ref = mp_normalize(q0)
+            for k in range(n):
+                ref = mp_qmul(ref, mp_rotvec_quat([M(x) * M(dt) for x in omega[k]]))
+                sp = sp * Rotation.from_rotvec(omega[k] * dt)
+                if (k + 1) % 100 == 0:
+                    rl_e.append(quat_err(got[k + 1], ref))
+                    sp_e.append(quat_err(sp.as_quat(scalar_first=True), ref))
+                    labels.append(f"q0={q0.tolist()}, step {k + 1}")
+        table.add("quaternion.integrate", set_name, rl_e, sp_e, labels, "quat")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=7)
@@ -418,6 +517,7 @@ def main(argv=None) -> int:
     run_axis_angle_sets(table, rng)
     run_euler(table, rng)
     run_slerp(table, rng)
+    run_mean_align_integrate(table, rng)
     print(f"rotlib {rl.__version__} vs SciPy {__import__('scipy').__version__}; references in "
           f"mpmath at {mp.mp.dps} digits from the exact float64 inputs\n")
     table.print()
