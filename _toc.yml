@@ -14,6 +14,8 @@ parts:
       - file: notebooks/07_quaternions
       - file: notebooks/08_interpolation
       - file: notebooks/09_numerics
+      - file: notebooks/10_kinematics
+      - file: notebooks/11_averaging
   - caption: Reference
     chapters:
       - file: book/conventions
