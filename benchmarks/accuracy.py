@@ -408,8 +408,8 @@ def main(argv=None) -> int:
                          "sets run through the blocked large-batch code paths")
     args = ap.parse_args(argv)
     if args.block is not None:
-        import rotlib._validation
-        rotlib._validation.BLOCK = args.block
+        import rotlib._batch
+        rotlib._batch.BLOCK = args.block
         print(f"rotlib block size set to {args.block}: batches above it take the blocked paths")
     rng = np.random.default_rng(args.seed)
     t0 = time.perf_counter()

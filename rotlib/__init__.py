@@ -29,7 +29,7 @@ import importlib
 from . import axis_angle, euler, interpolate, quaternion, so3
 from .euler import GimbalLockWarning
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 __all__ = [
     "GimbalLockWarning",
     "so3",

@@ -34,55 +34,17 @@ K. M. Lynch and F. C. Park, *Modern Robotics*, 2017, section 3.2.3.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
-from . import _single, _validation
-from ._validation import as_array, as_rotation_matrix, blockwise, norm, rotation_input, unit
-from .quaternion import (
-    _from_matrix_unchecked,
-    _from_rotvec,
-    _to_axis_angle_unit,
-    _to_matrix_unit,
-    _to_rotvec_unit,
-)
+from . import _batch, _validate
+from ._kernels import axis_angle as _aa
 
 __all__ = ["to_matrix", "from_matrix", "exp", "log"]
 
-
-def _unit_axis(axis, angle):
-    """Validate (axis, angle); return the unit axis and the float64 angle."""
-    k = as_array(axis, "axis", (3,))
-    theta = as_array(angle, "angle")
-    n = norm(k)
-    zero = n == 0
-    if zero.any():
-        if (np.broadcast_to(zero, np.broadcast_shapes(zero.shape, theta.shape))
-                & (theta != 0)).any():
-            raise ValueError("axis is a zero vector while angle is non-zero: no rotation axis")
-        k = np.where(zero[..., None], [1.0, 0.0, 0.0], k)
-        n = np.where(zero, 1.0, n)
-    return unit(k, n), theta
+F64 = NDArray[np.float64]
 
 
-def _rotation_from(cos, sin_coeff, outer_coeff, v):
-    """R = cos I + sin_coeff hat(v) + outer_coeff v v^T, entry by entry."""
-    x, y, z = v[..., 0], v[..., 1], v[..., 2]
-    shape = np.broadcast_shapes(cos.shape, v.shape[:-1])
-    R = np.empty(shape + (3, 3))
-    bx, by, bz = outer_coeff * x, outer_coeff * y, outer_coeff * z
-    ax, ay, az = sin_coeff * x, sin_coeff * y, sin_coeff * z
-    R[..., 0, 0] = cos + bx * x
-    R[..., 1, 1] = cos + by * y
-    R[..., 2, 2] = cos + bz * z
-    R[..., 0, 1] = bx * y - az
-    R[..., 1, 0] = bx * y + az
-    R[..., 0, 2] = bx * z + ay
-    R[..., 2, 0] = bx * z - ay
-    R[..., 1, 2] = by * z - ax
-    R[..., 2, 1] = by * z + ax
-    return R
-
-
-def to_matrix(axis, angle) -> np.ndarray:
+def to_matrix(axis: ArrayLike, angle: ArrayLike) -> F64:
     r"""Rodrigues' formula: the matrix of a rotation by ``angle`` about ``axis`` (slide 12).
 
     .. math::
@@ -122,12 +84,12 @@ def to_matrix(axis, angle) -> np.ndarray:
            [ 1.,  0., -0.],
            [-0.,  1.,  0.]])
     """
-    k, theta = _unit_axis(axis, angle)
-    h = np.sin(0.5 * theta)
-    return _rotation_from(np.cos(theta), np.sin(theta), 2.0 * h * h, k)
+    k, theta = _validate.unit_axis(axis, angle)
+    batch = _validate.broadcast_batch(("axis", k, 1), ("angle", theta, 0))
+    return _batch.dispatch(_aa.to_matrix_one, _aa.to_matrix, [k, theta], [1, 0], (3, 3), batch)
 
 
-def exp(rotvec) -> np.ndarray:
+def exp(rotvec: ArrayLike) -> F64:
     r"""Matrix exponential of :math:`S(\boldsymbol\omega)`: rotation vector to matrix.
 
     .. math::
@@ -164,68 +126,14 @@ def exp(rotvec) -> np.ndarray:
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
-    v = as_array(rotvec, "rotvec", (3,))
-    if v.ndim == 1 and (q := _single.from_rotvec(*v.tolist())) is not None:
-        return _single.to_matrix(*q)
-    if v.size > 3 * _validation.BLOCK:
-        return _exp_rows(v.reshape(-1, 3), _validation.BLOCK).reshape(v.shape[:-1] + (3, 3))
-    return _to_matrix_unit(_from_rotvec(v))
+    vf = _validate.floats(rotvec, 3)
+    if vf is not None:
+        return _validate.matrix(_aa.exp_one(vf))
+    v = _validate.as_array(rotvec, "rotvec", (3,))
+    return _batch.dispatch(_aa.exp_one, _aa.exp, [v], [1], (3, 3))
 
 
-def _exp_rows(v: np.ndarray, block: int) -> np.ndarray:
-    r"""exp of a large (n, 3) batch, block by block on contiguous rows.
-
-    Each block is transposed once into rows x, y, z; everything else runs on
-    contiguous rows into scratch reused across blocks (``out=``), and the nine
-    entries go to the output in one transposed copy. With :math:`s, c = \sin,
-    \cos(\theta/2)` and :math:`h = s/\theta` (1/2 at 0): :math:`\sin\theta /
-    \theta = 2ch`, :math:`(1 - \cos\theta)/\theta^2 = 2h^2` and
-    :math:`\cos\theta = (c - s)(c + s)`, exact near 0 and within an ulp
-    everywhere; about 1.4 times faster than the strided kernels at N = 10**6.
-    """
-    n = v.shape[0]
-    out = np.empty((n, 3, 3))
-    flat = out.reshape(n, 9)
-    xyz = np.empty((3, block))
-    t = np.empty((10, block))
-    S = np.empty((9, block))
-    for start in range(0, n, block):
-        b = min(block, n - start)
-        rows, tb, Sb = xyz[:, :b], t[:, :b], S[:, :b]
-        np.copyto(rows, v[start : start + b].T)
-        x, y, z = rows
-        theta, s, c, h, a, bb, cos, u, w, p = tb
-        np.multiply(x, x, out=theta)
-        theta += np.multiply(y, y, out=u)
-        theta += np.multiply(z, z, out=u)
-        np.sqrt(theta, out=theta)
-        np.multiply(theta, 0.5, out=u)
-        np.sin(u, out=s)
-        np.cos(u, out=c)
-        h.fill(0.5)
-        np.divide(s, theta, out=h, where=theta > 0)
-        np.multiply(c, h, out=a)
-        a += a  # sin(theta) / theta = 2 c h
-        np.multiply(h, h, out=bb)
-        bb += bb  # (1 - cos theta) / theta^2 = 2 h^2
-        np.subtract(c, s, out=cos)
-        cos *= np.add(c, s, out=u)  # cos theta = (c - s)(c + s)
-        for k, vi in ((0, x), (4, y), (8, z)):  # diagonal: cos + b v_i^2
-            np.multiply(bb, vi, out=u)
-            np.multiply(u, vi, out=Sb[k])
-            Sb[k] += cos
-        # off-diagonal pairs (lo, hi) = b v_i v_j -/+ a v_k
-        for (i, j), (lo, hi), vk in (((x, y), (1, 3), z), ((x, z), (6, 2), y), ((y, z), (5, 7), x)):
-            np.multiply(bb, i, out=u)
-            np.multiply(u, j, out=w)  # b v_i v_j
-            np.multiply(a, vk, out=p)  # a v_k
-            np.subtract(w, p, out=Sb[lo])
-            np.add(w, p, out=Sb[hi])
-        np.copyto(flat[start : start + b], Sb.T)
-    return out
-
-
-def log(R) -> np.ndarray:
+def log(R: ArrayLike) -> F64:
     r"""Rotation vector of rotation matrices: the inverse of :func:`exp`.
 
     Returns :math:`\boldsymbol\omega = \hat k\theta` with
@@ -258,15 +166,14 @@ def log(R) -> np.ndarray:
     >>> float(np.linalg.norm(w)), bool(np.allclose(abs(w / np.pi), abs(k)))
     (3.141592653589793, True)
     """
-    single, R = rotation_input(R, "R")
-    if single is not None and (w := _single.to_rotvec(_single.from_matrix(single))) is not None:
-        return np.array(w)
-    if R is None:
-        R = np.array(single).reshape(3, 3)
-    return blockwise(lambda b: _to_rotvec_unit(_from_matrix_unchecked(b)), [R], [2], (3,))
+    r = _validate.rotation_floats(R)
+    if r is not None:
+        return np.array(_aa.log_one(r))
+    Ra = _validate.as_rotation_matrix(R, "R")
+    return _batch.dispatch(_aa.log_one, _aa.log, [Ra], [2], (3,))
 
 
-def from_matrix(R):
+def from_matrix(R: ArrayLike) -> tuple[F64, F64]:
     r"""Axis and angle of rotation matrices (slide 13, computed stably).
 
     Slide 13's formulas, :math:`\theta = \arccos\frac{\operatorname{tr}R -
@@ -300,6 +207,9 @@ def from_matrix(R):
     >>> axis, float(angle)
     (array([1., 0., 0.]), 0.0)
     """
-    R = as_rotation_matrix(R, "R")
-    kernel = lambda b: _to_axis_angle_unit(_from_matrix_unchecked(b))  # noqa: E731
-    return blockwise(kernel, [R], [2], [(3,), ()])
+    r = _validate.rotation_floats(R)
+    if r is not None:
+        axis, angle = _aa.from_matrix_one(r)
+        return np.array(axis), np.array(angle)
+    Ra = _validate.as_rotation_matrix(R, "R")
+    return _batch.dispatch(_aa.from_matrix_one, _aa.from_matrix, [Ra], [2], [(3,), ()])

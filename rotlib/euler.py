@@ -33,15 +33,26 @@ direct, general and computationally efficient method", *PLoS ONE* 17(11),
 from __future__ import annotations
 
 import warnings
+from functools import partial
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
-from . import _single
-from ._validation import as_array, blockwise, rotation_input
-from .quaternion import _from_matrix_unchecked, _multiply, _to_matrix_unit
-from .so3 import _elementary
+from . import _batch, _validate
+from ._kernels import euler as _e
+from ._kernels import so3 as _so3
 
-__all__ = ["SEQUENCES", "GimbalLockWarning", "to_matrix", "from_matrix", "rates_matrix"]
+__all__ = [
+    "SEQUENCES",
+    "GimbalLockWarning",
+    "to_matrix",
+    "from_matrix",
+    "to_quaternion",
+    "from_quaternion",
+    "rates_matrix",
+]
+
+F64 = NDArray[np.float64]
 
 
 class GimbalLockWarning(UserWarning):
@@ -57,37 +68,34 @@ SEQUENCES: tuple[str, ...] = (
 
 _AXIS = {"x": 0, "y": 1, "z": 2}
 
-# Relative size below which a pair of quaternion components counts as zero:
-# at gimbal lock exactly, rounding leaves them at ~1e-16. Dropping a pair
-# this small changes the rotation by less than about 2e-15 rad.
-_LOCK_TOL = 5e-16
-
-
-def _parse(seq) -> tuple[tuple[int, int, int], bool]:
+def _parse(seq: object) -> tuple[tuple[int, int, int], bool]:
     """Return the axis indices (in the order written) and whether intrinsic."""
     if not isinstance(seq, str) or seq not in SEQUENCES:
         raise ValueError(
             f"seq must be one of the 24 sequences, uppercase = intrinsic, "
             f"lowercase = extrinsic (no mixed case): {', '.join(SEQUENCES)}; got {seq!r}"
         )
-    return tuple(_AXIS[c] for c in seq.lower()), seq.isupper()
+    a, b, c = (_AXIS[ch] for ch in seq.lower())
+    return (a, b, c), seq.isupper()
 
 
-def _elementary_quaternion(angle: np.ndarray, axis: int) -> np.ndarray:
-    q = np.zeros(angle.shape + (4,))
-    q[..., 0] = np.cos(0.5 * angle)
-    q[..., 1 + axis] = np.sin(0.5 * angle)
-    return q
+def _angles(angles: ArrayLike, degrees: object) -> F64:
+    deg = _validate.as_flag(degrees, "degrees")
+    a = _validate.as_array(angles, "angles", (3,))
+    return np.deg2rad(a) if deg else a
 
 
-def _to_quaternion(angles: np.ndarray, axes, intrinsic: bool) -> np.ndarray:
-    q = [_elementary_quaternion(angles[..., n], axes[n]) for n in range(3)]
-    if intrinsic:  # R = R_a0(t0) R_a1(t1) R_a2(t2)
-        return _multiply(_multiply(q[0], q[1]), q[2])
-    return _multiply(_multiply(q[2], q[1]), q[0])  # R = R_a2(t2) R_a1(t1) R_a0(t0)
+def _warn_locked(locked: NDArray[np.bool_], seq: str, what: str) -> None:
+    if locked.any():
+        warnings.warn(
+            f"gimbal lock in {int(locked.sum())} of {locked.size} {what}: the "
+            f"outer angles of {seq!r} are not unique there, the third angle was set to 0",
+            GimbalLockWarning,
+            stacklevel=3,
+        )
 
 
-def to_matrix(angles, seq: str, degrees: bool = False) -> np.ndarray:
+def to_matrix(angles: ArrayLike, seq: str, degrees: bool = False) -> F64:
     r"""Rotation matrices of Euler (intrinsic) or fixed (extrinsic) angles.
 
     For an intrinsic sequence ``"ABC"`` and angles :math:`(\alpha, \beta,
@@ -125,70 +133,64 @@ def to_matrix(angles, seq: str, degrees: bool = False) -> np.ndarray:
     True
     """
     axes, intrinsic = _parse(seq)
-    a = as_array(angles, "angles", (3,))
-    if degrees:
-        a = np.deg2rad(a)
-    if a.ndim == 1:
-        return _single.to_matrix(*_single.euler_to_quaternion(a.tolist(), axes, intrinsic))
-    kernel = lambda b, out: _to_matrix_unit(_to_quaternion(b, axes, intrinsic), out)  # noqa: E731
-    return blockwise(kernel, [a], [1], (3, 3), write_out=True)
+    af = _validate.floats(angles, 3) if degrees is False else None
+    if af is not None:
+        return _validate.matrix(_e.to_matrix_one(af, axes, intrinsic))
+    a = _angles(angles, degrees)
+    one = partial(_e.to_matrix_one, axes=axes, intrinsic=intrinsic)
+    return _batch.dispatch(one, partial(_e.to_matrix, axes=axes, intrinsic=intrinsic), [a], [1], (3, 3))
 
 
-def _wrap(x: np.ndarray) -> np.ndarray:
-    """Wrap angles in [-2 pi, 2 pi] to (-pi, pi], leaving those in range untouched.
+def to_quaternion(angles: ArrayLike, seq: str, degrees: bool = False) -> F64:
+    r"""Unit quaternions of Euler (intrinsic) or fixed (extrinsic) angles.
 
-    A single conditional shift by 2 pi is exact where it matters; the usual
-    ``remainder`` formula moves angles near -pi by a few ulps.
+    For an intrinsic sequence ``"ABC"``,
+    :math:`q = q_A(\alpha)\, q_B(\beta)\, q_C(\gamma)` with the elementary
+    quaternions :math:`q_A(\alpha) = (\cos\frac{\alpha}{2}, \sin\frac{\alpha}{2}\,
+    e_A)`; for an extrinsic ``"abc"``, :math:`q = q_c(\gamma)\, q_b(\beta)\,
+    q_a(\alpha)`. ``to_matrix(angles, seq)`` is the matrix of this quaternion.
+    The sign is not canonicalized (``q`` and ``-q`` are the same rotation).
+
+    Parameters
+    ----------
+    angles : array_like, shape (..., 3)
+        The three angles, in the order of ``seq``.
+    seq : str
+        One of :data:`SEQUENCES`.
+    degrees : bool
+        Angles in degrees instead of radians.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Scalar-first unit quaternions.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``seq``, a non-bool ``degrees``, wrong shapes or non-finite angles.
+
+    References
+    ----------
+    J. Diebel, "Representing attitude: Euler angles, unit quaternions, and
+    rotation vectors", Stanford University, 2006, section 5.
+
+    Examples
+    --------
+    >>> import numpy as np, rotlib as rl
+    >>> rl.euler.to_quaternion([90, 0, 0], "ZYX", degrees=True)  # 90 degrees about z
+    array([0.70710678, 0.        , 0.        , 0.70710678])
     """
-    return np.where(x > np.pi, x - 2.0 * np.pi, np.where(x <= -np.pi, x + 2.0 * np.pi, x))
+    axes, intrinsic = _parse(seq)
+    af = _validate.floats(angles, 3) if degrees is False else None
+    if af is not None:
+        return np.array(_e.to_quaternion_one(af, axes, intrinsic))
+    a = _angles(angles, degrees)
+    one = partial(_e.to_quaternion_one, axes=axes, intrinsic=intrinsic)
+    return _batch.dispatch(one, partial(_e.to_quaternion, axes=axes, intrinsic=intrinsic), [a], [1], (4,))
 
 
-def _from_quaternion(q: np.ndarray, axes, intrinsic: bool):
-    """Bernardes & Viollet's direct method. Returns (angles, locked mask)."""
-    # Work with the equivalent extrinsic sequence: intrinsic "ABC" with
-    # angles (t0, t1, t2) is extrinsic "cba" with angles (t2, t1, t0).
-    i, j, k = axes[::-1] if intrinsic else axes
-    proper = i == k
-    if proper:
-        k = 3 - i - j
-    sign = (i - j) * (j - k) * (k - i) // 2  # Levi-Civita symbol of (i, j, k)
-    w, qi, qj, qk = q[..., 0], q[..., 1 + i], q[..., 1 + j], q[..., 1 + k] * sign
-    if proper:
-        a, b, c, d = w, qi, qj, qk
-    else:
-        a, b, c, d = w - qj, qi + qk, qj + w, qk - qi
-    n_ab = np.hypot(a, b)
-    n_cd = np.hypot(c, d)
-    middle = 2.0 * np.arctan2(n_cd, n_ab)
-    half_sum = np.arctan2(b, a)
-    half_diff = np.arctan2(d, c)
-    first = half_sum - half_diff  # extrinsic first angle
-    third = half_sum + half_diff  # extrinsic third angle
-    lock0 = n_cd <= _LOCK_TOL * n_ab  # middle angle 0: only first + third is defined
-    lock_pi = n_ab <= _LOCK_TOL * n_cd  # middle angle pi: only third - first is defined
-    locked = lock0 | lock_pi
-    if locked.any():
-        # The returned third angle is zeroed: that is the extrinsic first
-        # angle for an intrinsic sequence, the extrinsic third otherwise.
-        if intrinsic:
-            first = np.where(locked, 0.0, first)
-            third = np.where(lock0, 2.0 * half_sum, np.where(lock_pi, 2.0 * half_diff, third))
-        else:
-            third = np.where(locked, 0.0, third)
-            first = np.where(lock0, 2.0 * half_sum, np.where(lock_pi, -2.0 * half_diff, first))
-    if not proper:
-        third = third * sign
-        middle = middle - 0.5 * np.pi
-    out = np.empty(q.shape[:-1] + (3,))
-    out[..., 0] = _wrap(first)
-    out[..., 1] = middle
-    out[..., 2] = _wrap(third)
-    if intrinsic:
-        out = out[..., ::-1]
-    return out, locked
-
-
-def from_matrix(R, seq: str, degrees: bool = False) -> np.ndarray:
+def from_matrix(R: ArrayLike, seq: str, degrees: bool = False) -> F64:
     r"""Euler or fixed angles of rotation matrices, for any of the 12 sequences.
 
     The matrix is converted to a unit quaternion (largest-component
@@ -248,25 +250,89 @@ def from_matrix(R, seq: str, degrees: bool = False) -> np.ndarray:
     (array([0.        , 1.57079633, 0.        ]), 'GimbalLockWarning')
     """
     axes, intrinsic = _parse(seq)
-    single, R = rotation_input(R, "R")
-    if single is not None:
-        q = _single.from_matrix(single)
-        angles, locked = _single.euler_from_quaternion(q, axes, intrinsic, _LOCK_TOL)
-        angles, locked = np.array(angles), np.array(locked)
+    deg = _validate.as_flag(degrees, "degrees")
+    r = _validate.rotation_floats(R)
+    if r is not None:
+        one, lock1 = _e.from_matrix_one(r, axes, intrinsic)
+        angles, locked = np.array(one), np.array(lock1)
     else:
-        kernel = lambda b: _from_quaternion(_from_matrix_unchecked(b), axes, intrinsic)  # noqa: E731
-        angles, locked = blockwise(kernel, [R], [2], [(3,), ()])
-    if locked.any():
-        warnings.warn(
-            f"gimbal lock in {int(locked.sum())} of {locked.size} matrices: the "
-            f"outer angles of {seq!r} are not unique there, the third angle was set to 0",
-            GimbalLockWarning,
-            stacklevel=2,
-        )
-    return np.rad2deg(angles) if degrees else angles
+        Ra = _validate.as_rotation_matrix(R, "R")
+        kernels = (partial(_e.from_matrix_one, axes=axes, intrinsic=intrinsic),
+                   partial(_e.from_matrix, axes=axes, intrinsic=intrinsic))
+        angles, lock = _batch.dispatch(*kernels, [Ra], [2], [(3,), ()])
+        locked = lock != 0
+    _warn_locked(locked, seq, "matrices")
+    return np.rad2deg(angles) if deg else angles
 
 
-def rates_matrix(angles, seq: str, frame: str = "space", degrees: bool = False) -> np.ndarray:
+def from_quaternion(q: ArrayLike, seq: str, degrees: bool = False) -> F64:
+    r"""Euler or fixed angles of quaternions, for any of the 12 sequences.
+
+    The direct method of Bernardes & Viollet (2022), the one
+    :func:`from_matrix` uses after converting the matrix: for the extrinsic
+    axes :math:`(i, j, k)` two pairs :math:`(a, b)`, :math:`(c, d)` of
+    quaternion components give
+
+    .. math::
+
+       \theta_2 = 2\operatorname{atan2}\bigl(\sqrt{c^2+d^2}, \sqrt{a^2+b^2}\bigr),\quad
+       \theta_{1,3} = \operatorname{atan2}(b, a) \mp \operatorname{atan2}(d, c)
+
+    It is invariant under the scale and sign of ``q`` (non-unit quaternions
+    are fine; a zero quaternion raises).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Scalar-first quaternions.
+    seq : str
+        One of :data:`SEQUENCES`.
+    degrees : bool
+        Return degrees instead of radians.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        The angle ranges and the gimbal-lock rule of :func:`from_matrix`.
+
+    Warns
+    -----
+    GimbalLockWarning
+        Once per call if any quaternion is at gimbal lock.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``seq``, a zero quaternion, wrong shapes or non-finite values.
+
+    References
+    ----------
+    E. Bernardes and S. Viollet, PLoS ONE 17(11), 2022.
+
+    Examples
+    --------
+    >>> import rotlib as rl
+    >>> q = rl.euler.to_quaternion([10, 20, 30], "zyz", degrees=True)
+    >>> rl.euler.from_quaternion(q, "zyz", degrees=True)
+    array([10., 20., 30.])
+    """
+    axes, intrinsic = _parse(seq)
+    deg = _validate.as_flag(degrees, "degrees")
+    qf = _validate.floats(q, 4)
+    if qf is not None:
+        one, lock1 = _e.from_quaternion_one(_validate.unit_quaternion_floats(qf), axes, intrinsic)
+        angles, locked = np.array(one), np.array(lock1)
+    else:
+        qa = _validate.unit_quaternion(_validate.as_quaternion(q, "q"), "q")
+        kernels = (partial(_e.from_quaternion_one, axes=axes, intrinsic=intrinsic),
+                   partial(_e.from_quaternion, axes=axes, intrinsic=intrinsic))
+        angles, lock = _batch.dispatch(*kernels, [qa], [1], [(3,), ()])
+        locked = lock != 0
+    _warn_locked(locked, seq, "quaternions")
+    return np.rad2deg(angles) if deg else angles
+
+
+def rates_matrix(angles: ArrayLike, seq: str, frame: str = "space", degrees: bool = False) -> F64:
     r"""Matrix :math:`E(\alpha, \beta, \gamma)` mapping angle rates to angular velocity.
 
     :math:`\boldsymbol\omega = E\,(\dot\alpha, \dot\beta, \dot\gamma)^\top`.
@@ -306,12 +372,9 @@ def rates_matrix(angles, seq: str, frame: str = "space", degrees: bool = False) 
     0.0
     """
     axes, intrinsic = _parse(seq)
-    if frame not in ("space", "body"):
-        raise ValueError(f"frame must be 'space' or 'body', got {frame!r}")
-    a = as_array(angles, "angles", (3,))
-    if degrees:
-        a = np.deg2rad(a)
-    R = [_elementary(a[..., n], axes[n]) for n in range(3)]
+    _validate.as_choice(frame, "frame", ("space", "body"))
+    a = _angles(angles, degrees)
+    R = [_so3.elementary(a[..., n], axes[n]) for n in range(3)]
     e = np.eye(3)
     if intrinsic:
         c0 = np.broadcast_to(e[axes[0]], a.shape)
@@ -326,4 +389,4 @@ def rates_matrix(angles, seq: str, frame: str = "space", degrees: bool = False) 
     E = np.stack([c0, c1, c2], axis=-1)
     if frame == "body":
         E = np.matmul(np.swapaxes(full, -1, -2), E)
-    return E
+    return np.ascontiguousarray(E)

@@ -15,30 +15,41 @@ K. Shoemake, "Animating rotation with quaternion curves", *SIGGRAPH* 1985.
 
 from __future__ import annotations
 
-import numpy as np
+from functools import partial
 
-from ._validation import as_array, as_quaternion, as_rotation_matrix
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _batch, _validate
+from ._kernels import interpolate as _i
 
 __all__ = ["slerp", "nlerp", "lerp_matrix"]
 
-
-def _endpoints(q0, q1, t, shortest: bool):
-    q0 = as_quaternion(q0, "q0")
-    q1 = as_quaternion(q1, "q1")
-    t = as_array(t, "t")
-    d = np.einsum("...i,...i->...", q0, q1)
-    if shortest:
-        q1 = np.where((d < 0)[..., None], -q1, q1)
-        d = np.abs(d)
-    return q0, q1, t, d
+F64 = NDArray[np.float64]
 
 
-def _sin_ratio(x: np.ndarray, omega: np.ndarray) -> np.ndarray:
-    r"""sin(x omega) / sin(omega) as x sinc(x omega / pi) / sinc(omega / pi): no 0/0."""
-    return x * np.sinc(x * omega / np.pi) / np.sinc(omega / np.pi)
+def _endpoints(
+    q0: ArrayLike, q1: ArrayLike, t: ArrayLike
+) -> tuple[F64, F64, F64, tuple[int, ...]]:
+    a = _validate.unit_quaternion(_validate.as_quaternion(q0, "q0"), "q0")
+    b = _validate.unit_quaternion(_validate.as_quaternion(q1, "q1"), "q1")
+    tt = _validate.as_array(t, "t")
+    batch = _validate.broadcast_batch(("q0", a, 1), ("q1", b, 1), ("t", tt, 0))
+    return a, b, tt, batch
 
 
-def slerp(q0, q1, t, shortest: bool = True) -> np.ndarray:
+def _single(q0: object, q1: object, t: object) -> tuple[list[float], list[float], float] | None:
+    """One pair at one t, as floats (the fast path), or None."""
+    a, b = _validate.floats(q0, 4), _validate.floats(q1, 4)
+    if a is None or b is None or not isinstance(t, (float, int)) or isinstance(t, bool):
+        return None
+    tf = _validate.floats([t], 1)
+    if tf is None:
+        return None
+    return _validate.unit_quaternion_floats(a, "q0"), _validate.unit_quaternion_floats(b, "q1"), tf[0]
+
+
+def slerp(q0: ArrayLike, q1: ArrayLike, t: ArrayLike, shortest: bool = True) -> F64:
     r"""Spherical linear interpolation (Shoemake 1985).
 
     .. math::
@@ -81,27 +92,16 @@ def slerp(q0, q1, t, shortest: bool = True) -> np.ndarray:
     >>> np.degrees(2 * np.arctan2(np.linalg.norm(q[:, 1:], axis=1), q[:, 0]))
     array([ 0., 45., 90.])
     """
-    q0, q1, t, d = _endpoints(q0, q1, t, shortest)
-    diff = np.linalg.norm(q0 - q1, axis=-1)
-    omega = 2.0 * np.arctan2(diff, np.linalg.norm(q0 + q1, axis=-1))
-    antipodal = omega == np.pi
-    if antipodal.any():
-        # q1 = -q0 exactly: pick the great circle through q0 * i.
-        q_perp = np.stack([-q0[..., 1], q0[..., 0], q0[..., 3], -q0[..., 2]], axis=-1)
-        q1 = np.where(antipodal[..., None], q_perp, q1)
-        omega = np.where(antipodal, 0.5 * np.pi, omega)
-        t = np.where(antipodal, 2.0 * t, t)
-    a = _sin_ratio(1.0 - t, omega)
-    b = _sin_ratio(t, omega)
-    q = a[..., None] * q0 + b[..., None] * q1
-    q /= np.linalg.norm(q, axis=-1, keepdims=True)
-    same = diff == 0
-    if same.any():
-        q = np.where(same[..., None], np.broadcast_to(q0, q.shape), q)
-    return q
+    flag = _validate.as_flag(shortest, "shortest")
+    one = _single(q0, q1, t)
+    if one is not None:
+        return np.array(_i.slerp_one(*one, flag))
+    a, b, tt, batch = _endpoints(q0, q1, t)
+    one, many = partial(_i.slerp_one, shortest=flag), partial(_i.slerp, shortest=flag)
+    return _batch.dispatch(one, many, [a, b, tt], [1, 1, 0], (4,), batch)
 
 
-def nlerp(q0, q1, t, shortest: bool = True) -> np.ndarray:
+def nlerp(q0: ArrayLike, q1: ArrayLike, t: ArrayLike, shortest: bool = True) -> F64:
     r"""Normalized linear interpolation (NLERP).
 
     .. math::
@@ -139,18 +139,25 @@ def nlerp(q0, q1, t, shortest: bool = True) -> np.ndarray:
     >>> float(np.degrees(rl.quaternion.to_axis_angle(q)[1]))  # the midpoint is exact
     45.0
     """
-    q0, q1, t, _ = _endpoints(q0, q1, t, shortest)
-    q = (1.0 - t)[..., None] * q0 + t[..., None] * q1
-    n = np.linalg.norm(q, axis=-1, keepdims=True)
-    if (n == 0).any():
+    flag = _validate.as_flag(shortest, "shortest")
+    one = _single(q0, q1, t)
+    if one is not None:
+        u = _i.nlerp_one(*one, flag)
+        if u is not None:
+            return np.array(u)
+        n = np.zeros(())
+    else:
+        a, b, tt, _ = _endpoints(q0, q1, t)
+        res, n = _i.nlerp(a, b, tt, flag)
+    if not (n > 0).all():
         raise ValueError(
             "q1 is -q0 and shortest=False: the NLERP chord passes through zero at "
             "t = 0.5, where no rotation is defined (use shortest=True or slerp)"
         )
-    return q / n
+    return res
 
 
-def lerp_matrix(R0, R1, t) -> np.ndarray:
+def lerp_matrix(R0: ArrayLike, R1: ArrayLike, t: ArrayLike) -> F64:
     r"""Entry-by-entry linear interpolation :math:`(1-t) R_0 + t R_1` (slide 26).
 
     Kept to show why it fails: the result is generally **not** a rotation
@@ -175,7 +182,9 @@ def lerp_matrix(R0, R1, t) -> np.ndarray:
     >>> float(np.linalg.det(M))
     0.0
     """
-    R0 = as_rotation_matrix(R0, "R0")
-    R1 = as_rotation_matrix(R1, "R1")
-    t = as_array(t, "t")[..., None, None]
-    return (1.0 - t) * R0 + t * R1
+    A = _validate.as_rotation_matrix(R0, "R0")
+    B = _validate.as_rotation_matrix(R1, "R1")
+    tt = _validate.as_array(t, "t")
+    _validate.broadcast_batch(("R0", A, 2), ("R1", B, 2), ("t", tt, 0))
+    w = tt[..., None, None]
+    return np.ascontiguousarray((1.0 - w) * A + w * B)

@@ -21,10 +21,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import animation
 
-from ._validation import as_array
-from .euler import _parse
-from .euler import to_matrix as _euler_to_matrix
-from .so3 import _elementary
+from . import euler as _euler_mod
+from . import so3 as _so3_mod
+from ._validate import as_array
 
 __all__ = ["axes3d", "draw_frame", "draw_gimbal", "animate", "to_jshtml"]
 
@@ -146,8 +145,9 @@ def draw_gimbal(ax, angles, seq: str = "ZYX", degrees: bool = False):
     -------
     list of matplotlib artists
     """
-    axes_idx, intrinsic = _parse(seq)
-    if not intrinsic:
+    _euler_mod.to_matrix([0.0, 0.0, 0.0], seq)  # validates seq (names the 24 valid ones)
+    axes_idx = ["xyz".index(c) for c in seq.lower()]
+    if not seq.isupper():
         raise ValueError(f"seq must be an intrinsic (uppercase) sequence for a gimbal, got {seq!r}")
     a = as_array(angles, "angles", (3,))
     if a.shape != (3,):
@@ -159,7 +159,7 @@ def draw_gimbal(ax, angles, seq: str = "ZYX", degrees: bool = False):
     radii = (1.0, 0.82, 0.64)
     colors = ("tab:purple", "tab:orange", "tab:cyan")
     for n in range(3):
-        frame = frame @ _elementary(a[n], axes_idx[n])
+        frame = frame @ (_so3_mod.rot_x, _so3_mod.rot_y, _so3_mod.rot_z)[axes_idx[n]](a[n])
         # Ring n turns about its own diameter (axis n): draw it in the plane
         # normal to another axis, the next one of the sequence.
         ring_axis = axes_idx[n + 1] if n < 2 else 3 - axes_idx[1] - axes_idx[2]
@@ -170,7 +170,7 @@ def draw_gimbal(ax, angles, seq: str = "ZYX", degrees: bool = False):
         (ax_line,) = ax.plot([-spin[0], spin[0]], [-spin[1], spin[1]], [-spin[2], spin[2]],
                              color=colors[n], linestyle="--", linewidth=1)
         artists.append(ax_line)
-    R = _euler_to_matrix(a, seq)
+    R = _euler_mod.to_matrix(a, seq)
     artists += draw_frame(ax, R, scale=0.5, linewidth=2.5)
     return artists
 

@@ -30,17 +30,11 @@ rotation vectors", Stanford University, 2006.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
-from . import _single
-from ._validation import (
-    as_array,
-    as_quaternion,
-    blockwise,
-    norm,
-    rotation_input,
-    unit,
-    unit_quaternion,
-)
+from . import _batch, _validate
+from ._kernels import quaternion as _q
+from ._numerics import unit_rows as _numerics_unit
 
 __all__ = [
     "identity",
@@ -59,144 +53,14 @@ __all__ = [
     "angle_between",
 ]
 
-
-# ---------------------------------------------------------------------------
-# Kernels on validated float64 arrays (no checks). Other modules use these.
-# ---------------------------------------------------------------------------
+F64 = NDArray[np.float64]
 
 
-def _multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    pw, px, py, pz = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
-    qw, qx, qy, qz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    shape = np.broadcast_shapes(p.shape, q.shape)
-    out = np.empty(shape)
-    out[..., 0] = pw * qw - px * qx - py * qy - pz * qz
-    out[..., 1] = pw * qx + px * qw + py * qz - pz * qy
-    out[..., 2] = pw * qy - px * qz + py * qw + pz * qx
-    out[..., 3] = pw * qz + px * qy - py * qx + pz * qw
-    return out
+def _unit(q: ArrayLike, name: str = "q") -> F64:
+    return _validate.unit_quaternion(_validate.as_quaternion(q, name), name)
 
 
-def _canonical_unit(q: np.ndarray) -> np.ndarray:
-    """Flip signs so that w > 0, or w == 0 and the first non-zero of x, y, z > 0."""
-    key = q[..., 0]
-    for i in (1, 2, 3):
-        key = np.where(key == 0, q[..., i], key)
-    return np.where((key < 0)[..., None], -q, q)
-
-
-def _to_matrix_unit(q: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    # Doubling is exact, so x * (y + y) == 2 * (x * y) bit for bit: three
-    # additions replace nine multiplications by 2.
-    x2, y2, z2 = x + x, y + y, z + z
-    xx, yy, zz = x * x2, y * y2, z * z2
-    xy, xz, yz = x * y2, x * z2, y * z2
-    wx, wy, wz = w * x2, w * y2, w * z2
-    R = np.empty(q.shape[:-1] + (3, 3)) if out is None else out
-    R[..., 0, 0] = 1.0 - (yy + zz)
-    R[..., 0, 1] = xy - wz
-    R[..., 0, 2] = xz + wy
-    R[..., 1, 0] = xy + wz
-    R[..., 1, 1] = 1.0 - (xx + zz)
-    R[..., 1, 2] = yz - wx
-    R[..., 2, 0] = xz - wy
-    R[..., 2, 1] = yz + wx
-    R[..., 2, 2] = 1.0 - (xx + yy)
-    return R
-
-
-# K = 4 q q^T is linear in R: entry (i, j) of K is values[..., _K_INDEX[i, j]] below.
-_K_INDEX = np.array([[0, 4, 5, 6], [4, 1, 7, 8], [5, 7, 2, 9], [6, 8, 9, 3]])
-
-
-def _from_matrix_unchecked(R: np.ndarray) -> np.ndarray:
-    """Largest-component (Shepperd) conversion; returns canonical unit quaternions.
-
-    The four squares 4w^2 = 1 + tr, 4x^2 = 1 - tr + 2 R_00, ... are the
-    diagonal of K = 4 q q^T, whose off-diagonal entries are sums and
-    differences of R's off-diagonal entries. The row of K at its largest
-    diagonal entry is proportional to q with the largest possible pivot:
-    every component keeps full precision.
-    """
-    d0, d1, d2 = R[..., 0, 0], R[..., 1, 1], R[..., 2, 2]
-    tr = d0 + d1 + d2
-    m = 1.0 - tr
-    values = np.stack(
-        [
-            1.0 + tr,
-            m + 2.0 * d0,
-            m + 2.0 * d1,
-            m + 2.0 * d2,
-            R[..., 2, 1] - R[..., 1, 2],
-            R[..., 0, 2] - R[..., 2, 0],
-            R[..., 1, 0] - R[..., 0, 1],
-            R[..., 1, 0] + R[..., 0, 1],
-            R[..., 2, 0] + R[..., 0, 2],
-            R[..., 2, 1] + R[..., 1, 2],
-        ],
-        axis=-1,
-    )
-    pivot = values[..., :4].argmax(axis=-1)
-    q = np.take_along_axis(values, _K_INDEX[pivot], axis=-1)
-    q /= np.sqrt(np.einsum("...i,...i->...", q, q))[..., None]
-    return _canonical_unit(q)
-
-
-def _rotate_unit(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    w, ux, uy, uz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
-    tx = 2.0 * (uy * vz - uz * vy)  # t = 2 u x v
-    ty = 2.0 * (uz * vx - ux * vz)
-    tz = 2.0 * (ux * vy - uy * vx)
-    out = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,))
-    out[..., 0] = vx + w * tx + (uy * tz - uz * ty)  # v + w t + u x t
-    out[..., 1] = vy + w * ty + (uz * tx - ux * tz)
-    out[..., 2] = vz + w * tz + (ux * ty - uy * tx)
-    return out
-
-
-def _to_axis_angle_unit(q: np.ndarray):
-    q = np.where(q[..., :1] < 0, -q, q)
-    v = q[..., 1:]
-    s = norm(v)
-    angle = 2.0 * np.arctan2(s, q[..., 0])
-    safe = s > 0
-    axis = np.where(safe[..., None], unit(v, np.where(safe, s, 1.0)), [1.0, 0.0, 0.0])
-    return axis, angle
-
-
-def _to_rotvec_unit(q: np.ndarray) -> np.ndarray:
-    q = np.where((q[..., :1] < 0), -q, q)
-    v = q[..., 1:]
-    s = norm(v)
-    w = q[..., 0]
-    angle = 2.0 * np.arctan2(s, w)
-    # angle / s -> 2 / w as s -> 0 (then w = 1), with no 0 / 0.
-    safe = s > 0
-    ratio = np.where(safe, angle / np.where(safe, s, 1.0), 2.0 / np.where(safe, 1.0, w))
-    return v * ratio[..., None]
-
-
-def _from_rotvec(v: np.ndarray) -> np.ndarray:
-    theta = norm(v)
-    half = 0.5 * theta
-    q = np.empty(v.shape[:-1] + (4,))
-    np.cos(half, out=q[..., 0])
-    # sin(theta/2) / theta, which is 1/2 at 0 and exact near it.
-    ratio = np.sin(half, out=np.empty(np.shape(theta)))
-    np.divide(ratio, theta, out=ratio, where=theta > 0)
-    ratio[theta == 0] = 0.5
-    np.multiply(v, ratio[..., None], out=q[..., 1:])
-    return q
-
-
-# ---------------------------------------------------------------------------
-# Public API
-# ---------------------------------------------------------------------------
-
-
-def identity() -> np.ndarray:
+def identity() -> F64:
     """The identity quaternion :math:`(1, 0, 0, 0)`.
 
     Examples
@@ -208,7 +72,7 @@ def identity() -> np.ndarray:
     return np.array([1.0, 0.0, 0.0, 0.0])
 
 
-def multiply(p, q) -> np.ndarray:
+def multiply(p: ArrayLike, q: ArrayLike) -> F64:
     r"""Hamilton product :math:`PQ` (slide 20).
 
     .. math::
@@ -237,10 +101,15 @@ def multiply(p, q) -> np.ndarray:
     >>> rl.quaternion.multiply(i, j)  # ij = k
     array([0., 0., 0., 1.])
     """
-    return _multiply(as_quaternion(p, "p", normalize=False), as_quaternion(q, "q", normalize=False))
+    pf, qf = _validate.floats(p, 4), _validate.floats(q, 4)
+    if pf is not None and qf is not None:
+        return np.array(_q.multiply_one(pf, qf))
+    pa, qa = _validate.as_quaternion(p, "p"), _validate.as_quaternion(q, "q")
+    batch = _validate.broadcast_batch(("p", pa, 1), ("q", qa, 1))
+    return _batch.dispatch(_q.multiply_one, _q.multiply, [pa, qa], [1, 1], (4,), batch)
 
 
-def conjugate(q) -> np.ndarray:
+def conjugate(q: ArrayLike) -> F64:
     r"""Quaternion conjugate :math:`Q^* = (q_0, -\mathbf q)` (slide 20).
 
     Parameters
@@ -257,13 +126,13 @@ def conjugate(q) -> np.ndarray:
     >>> rl.quaternion.conjugate([1.0, 2.0, 3.0, 4.0])
     array([ 1., -2., -3., -4.])
     """
-    q = as_quaternion(q, "q", normalize=False)
+    q = _validate.as_quaternion(q, "q")
     out = -q
     out[..., 0] = q[..., 0]
     return out
 
 
-def inverse(q) -> np.ndarray:
+def inverse(q: ArrayLike) -> F64:
     r"""Multiplicative inverse :math:`Q^{-1} = Q^* / \lVert Q \rVert^2` (slide 22).
 
     For a unit quaternion the inverse is the conjugate.
@@ -288,17 +157,18 @@ def inverse(q) -> np.ndarray:
     >>> rl.quaternion.multiply([0.0, 0.0, 2.0, 0.0], rl.quaternion.inverse([0.0, 0.0, 2.0, 0.0]))
     array([1., 0., 0., 0.])
     """
-    q = as_quaternion(q, "q", normalize=False)
-    scale = np.abs(q).max(axis=-1, keepdims=True)
-    if (scale == 0).any():
+    q = _validate.as_quaternion(q, "q")
+    u, n = _numerics_unit(q)
+    if not (n > 0).all():
         raise ValueError("q contains a zero quaternion, which has no inverse")
-    qs = q / scale  # rescaled so that the squared norm cannot under- or overflow
-    out = -qs
-    out[..., 0] = qs[..., 0]
-    return out / (np.einsum("...i,...i->...", qs, qs)[..., None] * scale)
+    # Q^-1 = conj(u) / |q|, with u = q / |q| computed scale-safely.
+    out = -u
+    out[..., 0] = u[..., 0]
+    out /= n[..., None]
+    return out
 
 
-def normalize(q) -> np.ndarray:
+def normalize(q: ArrayLike) -> F64:
     r"""Scale to unit norm, :math:`Q / \lVert Q \rVert`: a point on :math:`S^3`.
 
     Parameters
@@ -321,10 +191,10 @@ def normalize(q) -> np.ndarray:
     >>> rl.quaternion.normalize([0.0, 3.0, 0.0, 4.0])
     array([0. , 0.6, 0. , 0.8])
     """
-    return as_quaternion(q, "q")
+    return _unit(q)
 
 
-def canonical(q) -> np.ndarray:
+def canonical(q: ArrayLike) -> F64:
     r"""The unit representative with :math:`w \ge 0` of :math:`\pm Q`.
 
     Normalizes, then flips the sign so that ``w > 0``; when ``w == 0`` (a
@@ -343,12 +213,12 @@ def canonical(q) -> np.ndarray:
     --------
     >>> import rotlib as rl
     >>> rl.quaternion.canonical([-1.0, 0.0, 0.0, 0.0])
-    array([ 1., -0., -0., -0.])
+    array([1., 0., 0., 0.])
     """
-    return _canonical_unit(as_quaternion(q, "q"))
+    return np.ascontiguousarray(_q.canonical(_unit(q)))
 
 
-def rotate(q, v) -> np.ndarray:
+def rotate(q: ArrayLike, v: ArrayLike) -> F64:
     r"""Rotate vectors: :math:`P_b = Q P_a Q^*` with :math:`P = (0, \mathbf p)` (slide 23).
 
     Evaluated without forming the two products, as
@@ -374,14 +244,15 @@ def rotate(q, v) -> np.ndarray:
     >>> np.round(rl.quaternion.rotate(q, [0.0, 0.0, 1.0]), 12) + 0.0
     array([1., 0., 0.])
     """
-    q = as_array(q, "q", (4,))
-    v = as_array(v, "v", (3,))
-    if q.ndim == 1 and v.ndim == 1 and (u := _single.unit_quaternion(q.tolist())) is not None:
-        return _single.rotate(u, v.tolist())
-    return blockwise(lambda qb, vb: _rotate_unit(unit_quaternion(qb, "q"), vb), [q, v], [1, 1], (3,))
+    qf, vf = _validate.floats(q, 4), _validate.floats(v, 3)
+    if qf is not None and vf is not None:
+        return np.array(_q.rotate_one(_validate.unit_quaternion_floats(qf), vf))
+    qa, va = _unit(q), _validate.as_array(v, "v", (3,))
+    batch = _validate.broadcast_batch(("q", qa, 1), ("v", va, 1))
+    return _batch.dispatch(_q.rotate_one, _q.rotate, [qa, va], [1, 1], (3,), batch)
 
 
-def from_axis_angle(axis, angle) -> np.ndarray:
+def from_axis_angle(axis: ArrayLike, angle: ArrayLike) -> F64:
     r"""Quaternion :math:`(\cos\frac{\theta}{2}, \hat k \sin\frac{\theta}{2})` (slide 23).
 
     Parameters
@@ -405,19 +276,14 @@ def from_axis_angle(axis, angle) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np, rotlib as rl
-    >>> rl.quaternion.from_axis_angle([0, 0, 2], np.pi)
-    array([6.123234e-17, 0.000000e+00, 0.000000e+00, 1.000000e+00])
+    >>> rl.quaternion.from_axis_angle([0, 0, 2], np.pi)  # exact at quarter turns
+    array([0., 0., 0., 1.])
     """
-    from .axis_angle import _unit_axis
-
-    k, theta = _unit_axis(axis, angle)
-    q = np.empty(np.broadcast_shapes(k.shape[:-1], theta.shape) + (4,))
-    q[..., 0] = np.cos(0.5 * theta)
-    q[..., 1:] = k * np.sin(0.5 * theta)[..., None]
-    return q
+    k, theta = _validate.unit_axis(axis, angle)
+    return _q.from_axis_angle(k, theta)
 
 
-def to_axis_angle(q):
+def to_axis_angle(q: ArrayLike) -> tuple[F64, F64]:
     r"""Axis and angle of quaternions (slide 23 read backwards).
 
     .. math::
@@ -445,10 +311,15 @@ def to_axis_angle(q):
     >>> axis, float(np.degrees(angle))
     (array([0.57735027, 0.57735027, 0.57735027]), 120.0)
     """
-    return _to_axis_angle_unit(as_quaternion(q, "q"))
+    qf = _validate.floats(q, 4)
+    if qf is not None:
+        axis, angle = _q.to_axis_angle_one(_validate.unit_quaternion_floats(qf))
+        return np.array(axis), np.array(angle)
+    u = _unit(q)
+    return _batch.dispatch(_q.to_axis_angle_one, _q.to_axis_angle, [u], [1], [(3,), ()])
 
 
-def from_rotvec(rotvec) -> np.ndarray:
+def from_rotvec(rotvec: ArrayLike) -> F64:
     r"""Quaternion of a rotation vector :math:`\boldsymbol\omega = \hat k\theta`.
 
     :math:`\sin(\theta/2)/\theta` is evaluated as a quotient only where
@@ -469,10 +340,14 @@ def from_rotvec(rotvec) -> np.ndarray:
     >>> rl.quaternion.from_rotvec([1e-20, 0.0, 0.0])
     array([1.e+00, 5.e-21, 0.e+00, 0.e+00])
     """
-    return _from_rotvec(as_array(rotvec, "rotvec", (3,)))
+    vf = _validate.floats(rotvec, 3)
+    if vf is not None:
+        return np.array(_q.from_rotvec_one(vf))
+    v = _validate.as_array(rotvec, "rotvec", (3,))
+    return _batch.dispatch(_q.from_rotvec_one, _q.from_rotvec, [v], [1], (4,))
 
 
-def to_rotvec(q) -> np.ndarray:
+def to_rotvec(q: ArrayLike) -> F64:
     r"""Rotation vector :math:`\hat k\theta` with :math:`\theta \in [0, \pi]`.
 
     Parameters
@@ -487,13 +362,16 @@ def to_rotvec(q) -> np.ndarray:
     Examples
     --------
     >>> import rotlib as rl
-    >>> rl.quaternion.to_rotvec([0.0, 0.0, 0.0, -1.0])  # pi about z
-    array([ 0.        ,  0.        , -3.14159265])
+    >>> rl.quaternion.to_rotvec([0.0, 0.0, 0.0, -1.0])  # pi about z: the canonical sign
+    array([0.        , 0.        , 3.14159265])
     """
-    return _to_rotvec_unit(as_quaternion(q, "q"))
+    qf = _validate.floats(q, 4)
+    if qf is not None:
+        return np.array(_q.to_rotvec_one(_validate.unit_quaternion_floats(qf)))
+    return _batch.dispatch(_q.to_rotvec_one, _q.to_rotvec, [_unit(q)], [1], (3,))
 
 
-def from_matrix(R) -> np.ndarray:
+def from_matrix(R: ArrayLike) -> F64:
     r"""Unit quaternions of rotation matrices, by largest-component branching.
 
     Of the four squares :math:`4q_0^2 = 1 + \operatorname{tr} R` and
@@ -523,13 +401,14 @@ def from_matrix(R) -> np.ndarray:
     >>> rl.quaternion.from_matrix(np.diag([1.0, -1.0, -1.0]))  # pi about x
     array([0., 1., 0., 0.])
     """
-    single, R = rotation_input(R, "R")
-    if single is not None:
-        return np.array(_single.from_matrix(single))
-    return blockwise(_from_matrix_unchecked, [R], [2], (4,))
+    r = _validate.rotation_floats(R)
+    if r is not None:
+        return np.array(_q.from_matrix_one(r))
+    Ra = _validate.as_rotation_matrix(R, "R")
+    return _batch.dispatch(_q.from_matrix_one, _q.from_matrix, [Ra], [2], (4,))
 
 
-def to_matrix(q) -> np.ndarray:
+def to_matrix(q: ArrayLike) -> F64:
     r"""Rotation matrices of quaternions (normalized for you).
 
     .. math::
@@ -556,14 +435,14 @@ def to_matrix(q) -> np.ndarray:
            [ 0., -1.,  0.],
            [ 0.,  0.,  1.]])
     """
-    q = as_array(q, "q", (4,))
-    if q.ndim == 1 and (u := _single.unit_quaternion(q.tolist())) is not None:
-        return _single.to_matrix(*u)
-    kernel = lambda b, out: _to_matrix_unit(unit_quaternion(b, "q"), out)  # noqa: E731
-    return blockwise(kernel, [q], [1], (3, 3), write_out=True)
+    qf = _validate.floats(q, 4)
+    if qf is not None:
+        return _validate.matrix(_q.to_matrix_one(_validate.moderate_quaternion_floats(qf)))
+    qa = _validate.moderate_quaternion(_validate.as_quaternion(q, "q"))
+    return _batch.dispatch(_q.to_matrix_one, _q.to_matrix, [qa], [1], (3, 3))
 
 
-def angle_between(p, q) -> np.ndarray:
+def angle_between(p: ArrayLike, q: ArrayLike) -> F64:
     r"""Rotation angle from ``p`` to ``q``, in :math:`[0, \pi]`, sign-invariant.
 
     With :math:`q' = \pm q` on the same hemisphere as :math:`p`,
@@ -591,8 +470,6 @@ def angle_between(p, q) -> np.ndarray:
     >>> float(np.degrees(rl.quaternion.angle_between(p, -q)))  # slide 25
     120.0
     """
-    p = as_quaternion(p, "p")
-    q = as_quaternion(q, "q")
-    d = np.einsum("...i,...i->...", p, q)
-    q = np.where((d < 0)[..., None], -q, q)
-    return 4.0 * np.arctan2(norm(p - q), norm(p + q))
+    pa, qa = _unit(p, "p"), _unit(q, "q")
+    _validate.broadcast_batch(("p", pa, 1), ("q", qa, 1))
+    return np.asarray(_q.angle_between(pa, qa))

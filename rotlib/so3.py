@@ -18,15 +18,13 @@ K. M. Lynch and F. C. Park, *Modern Robotics*, Cambridge University Press,
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
-from ._validation import (
-    as_array,
-    as_rotation_matrix,
-    det3,
-)
-from ._validation import (
-    max_orthogonality_error as _orth_err,
-)
+from . import _batch, _numerics, _validate
+from ._kernels import quaternion as _q
+from ._kernels import so3 as _so3
+
+F64 = NDArray[np.float64]
 
 __all__ = [
     "rot_x",
@@ -43,20 +41,14 @@ __all__ = [
 ]
 
 
-def _elementary(angle, axis: int, name: str = "angle") -> np.ndarray:
-    a = as_array(angle, name)
-    c, s = np.cos(a), np.sin(a)
-    R = np.zeros(a.shape + (3, 3))
-    i, j = (axis + 1) % 3, (axis + 2) % 3
-    R[..., axis, axis] = 1.0
-    R[..., i, i] = c
-    R[..., j, j] = c
-    R[..., i, j] = -s
-    R[..., j, i] = s
-    return R
+def _elementary(angle: ArrayLike, axis: int) -> F64:
+    af = _validate.floats([angle], 1) if isinstance(angle, (float, int)) else None
+    if af is not None:
+        return _validate.matrix(_so3.elementary_one(af[0], axis))
+    return _so3.elementary(_validate.as_array(angle, "angle"), axis)
 
 
-def rot_x(angle) -> np.ndarray:
+def rot_x(angle: ArrayLike) -> F64:
     r"""Rotation about the x axis (slide 7's :math:`R_x(\psi)`).
 
     .. math::
@@ -76,13 +68,13 @@ def rot_x(angle) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np, rotlib as rl
-    >>> rl.so3.rot_x(np.pi / 2) @ [0.0, 1.0, 0.0]
-    array([0.000000e+00, 6.123234e-17, 1.000000e+00])
+    >>> rl.so3.rot_x(np.pi / 2) @ [0.0, 1.0, 0.0]  # exact at quarter turns
+    array([0., 0., 1.])
     """
     return _elementary(angle, 0)
 
 
-def rot_y(angle) -> np.ndarray:
+def rot_y(angle: ArrayLike) -> F64:
     r"""Rotation about the y axis (slide 5's :math:`R_y(\theta)`).
 
     .. math::
@@ -108,7 +100,7 @@ def rot_y(angle) -> np.ndarray:
     return _elementary(angle, 1)
 
 
-def rot_z(angle) -> np.ndarray:
+def rot_z(angle: ArrayLike) -> F64:
     r"""Rotation about the z axis (slide 5's :math:`R_z(\phi)`).
 
     .. math::
@@ -134,7 +126,7 @@ def rot_z(angle) -> np.ndarray:
     return _elementary(angle, 2)
 
 
-def hat(v) -> np.ndarray:
+def hat(v: ArrayLike) -> F64:
     r"""Skew-symmetric matrix :math:`S(v)` with :math:`S(v)\,w = v \times w`.
 
     .. math::
@@ -160,19 +152,10 @@ def hat(v) -> np.ndarray:
     >>> rl.so3.hat([1.0, 2.0, 3.0]) @ [4.0, 5.0, 6.0]
     array([-3.,  6., -3.])
     """
-    v = as_array(v, "v", (3,))
-    S = np.zeros(v.shape[:-1] + (3, 3))
-    x, y, z = v[..., 0], v[..., 1], v[..., 2]
-    S[..., 0, 1] = -z
-    S[..., 0, 2] = y
-    S[..., 1, 0] = z
-    S[..., 1, 2] = -x
-    S[..., 2, 0] = -y
-    S[..., 2, 1] = x
-    return S
+    return _so3.hat(_validate.as_array(v, "v", (3,)))
 
 
-def vee(S) -> np.ndarray:
+def vee(S: ArrayLike) -> F64:
     r"""Vector of the skew-symmetric part of ``S``: the inverse of :func:`hat`.
 
     .. math::
@@ -197,15 +180,10 @@ def vee(S) -> np.ndarray:
     >>> rl.so3.vee(rl.so3.hat([1.0, -2.0, 0.5]))
     array([ 1. , -2. ,  0.5])
     """
-    S = as_array(S, "S", (3, 3))
-    out = np.empty(S.shape[:-2] + (3,))
-    out[..., 0] = 0.5 * (S[..., 2, 1] - S[..., 1, 2])
-    out[..., 1] = 0.5 * (S[..., 0, 2] - S[..., 2, 0])
-    out[..., 2] = 0.5 * (S[..., 1, 0] - S[..., 0, 1])
-    return out
+    return _so3.vee(_validate.as_array(S, "S", (3, 3)))
 
 
-def orthogonality_error(R) -> np.ndarray:
+def orthogonality_error(R: ArrayLike) -> F64:
     r"""Frobenius norm of :math:`R^\top R - I`: how far ``R`` is from orthogonal.
 
     Zero (up to rounding, ~1e-16) for a rotation; grows as products of
@@ -225,20 +203,29 @@ def orthogonality_error(R) -> np.ndarray:
     >>> float(rl.so3.orthogonality_error(2 * np.eye(3)))
     5.196152422706632
     """
-    R = as_array(R, "R", (3, 3))
+    R = _validate.as_array(R, "R", (3, 3))
     G = np.matmul(np.swapaxes(R, -1, -2), R) - np.eye(3)
-    return np.sqrt(np.einsum("...ij,...ij->...", G, G))
+    return np.asarray(np.sqrt(np.einsum("...ij,...ij->...", G, G)))
 
 
-def is_rotation_matrix(R, atol: float = 1e-9) -> np.ndarray:
-    r"""Test :math:`R^\top R = I` and :math:`\det R = +1` within ``atol``.
+def is_rotation_matrix(R: ArrayLike, atol: float | None = None) -> NDArray[np.bool_]:
+    r"""Test :math:`\max_{ij} |(R^\top R - I)_{ij}| \le \mathrm{atol}` and :math:`\det R > 0`.
+
+    This is the one rule by which rotlib accepts a rotation: the same test,
+    with the same default tolerance, runs in :func:`check_rotation_matrix`
+    and in every conversion that requires a rotation matrix (see the
+    conventions page). For a matrix that passes, :math:`\det R = 1` to within
+    about ``1.5 * atol``.
 
     Parameters
     ----------
     R : array_like, shape (..., 3, 3)
-    atol : float
-        Tolerance on every entry of :math:`R^\top R - I` and on
-        :math:`\det R - 1`.
+    atol : float or None
+        Tolerance on every entry of :math:`R^\top R - I`. ``None`` (the
+        default) applies the rule for the input's dtype:
+        :math:`\max(10^{-9}, 8\varepsilon)`, i.e. 1e-9 for float64 (and
+        integers and lists), about 9.5e-7 for float32 and 7.8e-3 for
+        float16. NaN, inf or a negative value raises.
 
     Returns
     -------
@@ -247,33 +234,38 @@ def is_rotation_matrix(R, atol: float = 1e-9) -> np.ndarray:
     Raises
     ------
     ValueError
-        If ``R`` has the wrong shape or contains NaN or infinity.
+        If ``R`` has the wrong shape or contains NaN or infinity, or for a bad ``atol``.
 
     Examples
     --------
     >>> import numpy as np, rotlib as rl
     >>> rl.so3.is_rotation_matrix([np.eye(3), np.diag([1.0, 1.0, -1.0])])
     array([ True, False])
+    >>> bool(rl.so3.is_rotation_matrix(np.eye(3, dtype=np.float16) * 1.02))
+    False
     """
-    R = as_array(R, "R", (3, 3))
-    ok = _orth_err(R) <= atol
-    return ok & (np.abs(det3(R) - 1.0) <= atol)
+    arr = _validate.as_array(R, "R", (3, 3))
+    tol = _validate.rotation_tolerance(R if isinstance(R, np.ndarray) else None) if atol is None \
+        else _validate.as_tolerance(atol)
+    return np.asarray(_validate.is_rotation(arr, tol))
 
 
-def check_rotation_matrix(R, atol: float = 1e-9, name: str = "R") -> np.ndarray:
-    """Return ``R`` as a float64 array, or raise if it is not a rotation.
+def check_rotation_matrix(R: ArrayLike, atol: float | None = None, name: str = "R") -> F64:
+    """Return ``R`` as a new float64 array, or raise if it is not a rotation.
+
+    The test is :func:`is_rotation_matrix`'s, with the same default tolerance.
 
     Parameters
     ----------
     R : array_like, shape (..., 3, 3)
-    atol : float
-        Tolerance on every entry of :math:`R^T R - I`.
+    atol : float or None
+        As in :func:`is_rotation_matrix` (``None``: the rule for the dtype).
     name : str
         The argument's name used in the error message.
 
     Returns
     -------
-    ndarray, shape (..., 3, 3), float64
+    ndarray, shape (..., 3, 3), float64, C-contiguous
 
     Raises
     ------
@@ -289,10 +281,13 @@ def check_rotation_matrix(R, atol: float = 1e-9, name: str = "R") -> np.ndarray:
         ...
     ValueError: R has determinant -1: a reflection, not a rotation
     """
-    return as_rotation_matrix(R, name, atol).copy()
+    if not isinstance(name, str):
+        raise ValueError(f"name must be a string, got {name!r}")
+    tol = None if atol is None else _validate.as_tolerance(atol)
+    return np.array(_validate.as_rotation_matrix(R, name, tol), order="C", copy=True)
 
 
-def orthonormalize(R, method: str = "svd") -> np.ndarray:
+def orthonormalize(R: ArrayLike, method: str = "svd") -> F64:
     r"""Project nearly orthogonal matrices back onto SO(3) (slide 19).
 
     ``"svd"``
@@ -308,8 +303,11 @@ def orthonormalize(R, method: str = "svd") -> np.ndarray:
     Parameters
     ----------
     R : array_like, shape (..., 3, 3)
-        Finite matrices of full rank (any scale; they need not be close to a
-        rotation, but the result is only meaningful when they are).
+        Finite matrices of full rank (any scale, 1e-300 to 1e300 alike; they
+        need not be close to a rotation, but the result is only meaningful
+        when they are). A matrix counts as rank-deficient when its smallest
+        singular value is at most ``1e-12`` times its largest (SVD), or its
+        first two columns are that close to dependent (Gram-Schmidt).
     method : {"svd", "gram_schmidt"}
 
     Returns
@@ -320,7 +318,8 @@ def orthonormalize(R, method: str = "svd") -> np.ndarray:
     Raises
     ------
     ValueError
-        For an unknown ``method``, or (Gram-Schmidt) rank-deficient columns.
+        For an unknown ``method``, or a zero or rank-deficient matrix (which
+        has no unique nearest rotation).
 
     Examples
     --------
@@ -329,49 +328,31 @@ def orthonormalize(R, method: str = "svd") -> np.ndarray:
     >>> bool(rl.so3.is_rotation_matrix(rl.so3.orthonormalize(drifted)))
     True
     """
-    if method not in ("svd", "gram_schmidt"):
-        raise ValueError(
-            f"method must be 'svd' or 'gram_schmidt', got {method!r}"
-        )
-    R = as_array(R, "R", (3, 3))
+    _validate.as_choice(method, "method", ("svd", "gram_schmidt"))
+    M = _validate.as_array(R, "R", (3, 3))
+    # exact power-of-two scaling per matrix: any scale works alike
+    scale = _numerics.matrix_scale(M)
+    M = M * scale[..., None, None]
     if method == "svd":
-        U, _, Vt = np.linalg.svd(R)
-        d = np.sign(det3(U) * det3(Vt))
-        d = np.where(d == 0, 1.0, d)
-        U = U.copy()
-        U[..., :, 2] *= d[..., None]
-        Q = np.matmul(U, Vt)
-        # LAPACK's factors are orthogonal to a few ulps only (~4e-15 here); one
-        # Newton-Schulz step, Q <- Q (3 I - Q^T Q) / 2, brings that to ~1e-16.
-        return 1.5 * Q - 0.5 * np.matmul(Q, np.matmul(np.swapaxes(Q, -1, -2), Q))
-    x = R[..., :, 0]
-    y = R[..., :, 1]
-    nx = np.linalg.norm(x, axis=-1)
-    if (nx == 0).any():
+        Q, sv = _so3.orthonormalize_svd(M)
+        if M.size and not (sv[..., 2] > _RANK_TOL * sv[..., 0]).all():
+            raise ValueError(
+                "R is zero or rank-deficient (smallest singular value <= 1e-12 x the largest): "
+                "it has no unique nearest rotation"
+            )
+        return Q
+    Q, nx, ratio = _so3.orthonormalize_gram_schmidt(M)
+    if M.size and not (nx > 0).all():
         raise ValueError("R has a zero first column: Gram-Schmidt is undefined")
-    x = x / nx[..., None]
-    y = y - np.einsum("...i,...i->...", x, y)[..., None] * x
-    ny = np.linalg.norm(y, axis=-1)
-    if (ny <= 1e-12 * np.linalg.norm(R[..., :, 1], axis=-1)).any():
-        raise ValueError(
-            "R has parallel first and second columns: Gram-Schmidt is undefined"
-        )
-    y = y / ny[..., None]
-    z = np.cross(x, y)
-    return np.stack([x, y, z], axis=-1)
+    if M.size and not (ratio > _RANK_TOL).all():
+        raise ValueError("R has parallel first and second columns: Gram-Schmidt is undefined")
+    return Q
 
 
-def _angle_of(R: np.ndarray) -> np.ndarray:
-    """Rotation angle of rotation matrices by atan2(sin, cos), exact near 0 and pi."""
-    c = 0.5 * (R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2] - 1.0)
-    sx = R[..., 2, 1] - R[..., 1, 2]
-    sy = R[..., 0, 2] - R[..., 2, 0]
-    sz = R[..., 1, 0] - R[..., 0, 1]
-    s = 0.5 * np.sqrt(sx * sx + sy * sy + sz * sz)
-    return np.arctan2(s, c)
+_RANK_TOL = 1e-12
 
 
-def angle_between(R1, R2) -> np.ndarray:
+def angle_between(R1: ArrayLike, R2: ArrayLike) -> F64:
     r"""Geodesic angle between rotations: the angle of :math:`R_1^\top R_2`.
 
     .. math::
@@ -407,12 +388,13 @@ def angle_between(R1, R2) -> np.ndarray:
     >>> float(np.degrees(rl.so3.angle_between(R1, R2)))  # slide 18
     120.0
     """
-    R1 = as_rotation_matrix(R1, "R1")
-    R2 = as_rotation_matrix(R2, "R2")
-    return _angle_of(np.matmul(np.swapaxes(R1, -1, -2), R2))
+    A = _validate.as_rotation_matrix(R1, "R1")
+    B = _validate.as_rotation_matrix(R2, "R2")
+    batch = _validate.broadcast_batch(("R1", A, 2), ("R2", B, 2))
+    return _batch.dispatch(_so3.relative_angle_one, _so3.relative_angle, [A, B], [2, 2], (), batch)
 
 
-def random(size=None, rng=None) -> np.ndarray:
+def random(size: int | tuple[int, ...] | None = None, rng: int | np.random.Generator | None = None) -> F64:
     r"""Rotations drawn uniformly from SO(3) (Haar measure).
 
     Draws quaternions from a 4-D standard normal distribution and
@@ -422,9 +404,9 @@ def random(size=None, rng=None) -> np.ndarray:
     Parameters
     ----------
     size : None, int or tuple of int
-        Batch shape. ``None`` returns a single ``(3, 3)`` matrix.
+        Batch shape (non-negative). ``None`` returns a single ``(3, 3)`` matrix.
     rng : None, int or numpy.random.Generator
-        Seed or generator, passed to :func:`numpy.random.default_rng`.
+        Seed (non-negative) or generator, passed to :func:`numpy.random.default_rng`.
 
     Returns
     -------
@@ -437,13 +419,11 @@ def random(size=None, rng=None) -> np.ndarray:
     >>> R.shape, bool(rl.so3.is_rotation_matrix(R).all())
     ((5, 3, 3), True)
     """
-    from .quaternion import _to_matrix_unit
-
-    gen = np.random.default_rng(rng)
-    shape = () if size is None else ((size,) if np.isscalar(size) else tuple(size))
+    shape = _validate.as_size(size, "size")
+    gen = _validate.as_rng(rng, "rng")
     q = gen.standard_normal(shape + (4,))
-    n = np.linalg.norm(q, axis=-1, keepdims=True)
     # A draw of exactly zero has probability zero; guard anyway.
-    q = np.where(n > 0, q / np.where(n > 0, n, 1.0), np.array([1.0, 0.0, 0.0, 0.0]))
-    return _to_matrix_unit(q)
-
+    zero = ~(np.einsum("...i,...i->...", q, q) > 0)
+    if zero.any():
+        q[zero] = [1.0, 0.0, 0.0, 0.0]
+    return _q.to_matrix(q)

@@ -1,4 +1,4 @@
-"""Large batches take rotlib's blocked code paths (rotlib._validation.blockwise, the
+"""Large batches take rotlib's blocked code paths (rotlib._batch.blockwise, the
 row-wise exp): they must give the same results as small batches, for every batch shape."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import rotlib as rl
-from rotlib._validation import BLOCK
+from rotlib._batch import BLOCK
 
 from .rotlib_helpers import EPS_TOL, max_abs, ref_quat_to_matrix, ref_rodrigues
 

@@ -1,0 +1,112 @@
+"""Dispatch by batch size: the single-rotation path, the array path and the blockwise path.
+
+Every rotlib function with a fast path has two kernels in ``rotlib._kernels``:
+a Python-float form for one rotation and an array form for a batch. This
+module chooses between them, and between one call and a call per block:
+
+- at most :data:`SMALL` rotations: the Python-float kernel, row by row
+  (a NumPy call costs about a microsecond even on four numbers, and an array
+  kernel makes dozens of them; a handful of rows is cheaper in floats);
+- up to :data:`BLOCK` rotations: one call of the array kernel;
+- more: the array kernel block by block, so that its temporaries stay in
+  cache and peak memory stays near the size of the output.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+F64 = NDArray[np.float64]
+
+SMALL = 4
+"""Batches of at most this many rotations take the Python-float kernels."""
+
+BLOCK = 2048
+"""Rotations per block of the blockwise path (see :func:`blockwise`)."""
+
+
+def rows(a: F64, t: int, batch: tuple[int, ...]) -> list[list[float]]:
+    """The rows of a validated array as Python floats, broadcast to ``batch``."""
+    tail = a.shape[a.ndim - t :]
+    b = np.broadcast_to(a, batch + tail).reshape((-1, math.prod(tail)))
+    return b.tolist()  # type: ignore[no-any-return]
+
+
+def small(
+    kernel: Callable[..., Any],
+    arrays: Sequence[F64],
+    tails: Sequence[int],
+    batch: tuple[int, ...],
+    out_tails: tuple[int, ...] | list[tuple[int, ...]],
+) -> Any:
+    """Apply a Python-float kernel row by row to a batch of at most :data:`SMALL` rotations."""
+    cols: list[list[Any]] = [rows(a, t, batch) for a, t in zip(arrays, tails, strict=True)]
+    # an input without trailing dimensions (an angle, t) reaches the kernel as a float
+    cols = [[r[0] for r in c] if t == 0 else c for c, t in zip(cols, tails, strict=True)]
+    results = [kernel(*r) for r in zip(*cols, strict=True)]
+    if isinstance(out_tails, list):
+        return tuple(
+            np.array([res[i] for res in results], dtype=np.float64).reshape(batch + tail)
+            for i, tail in enumerate(out_tails)
+        )
+    return np.array(results, dtype=np.float64).reshape(batch + out_tails)
+
+
+def blockwise(
+    kernel: Callable[..., Any],
+    arrays: Sequence[F64],
+    tails: Sequence[int],
+    batch: tuple[int, ...],
+    out_tails: tuple[int, ...] | list[tuple[int, ...]],
+    block: int | None = None,
+) -> Any:
+    """Apply an array kernel to a large batch block by block, so temporaries stay in cache.
+
+    The kernel is vectorized NumPy over its block; the Python loop runs over
+    blocks of :data:`BLOCK` rotations, not over rotations. ``kernel(*blocks,
+    out=...)`` writes its result(s) into the output block given by ``out``
+    (one array, or a tuple when ``out_tails`` is a list).
+    """
+    size = BLOCK if block is None else block
+    n = math.prod(batch)
+    flat = [
+        np.broadcast_to(a, batch + a.shape[a.ndim - t :]).reshape((n,) + a.shape[a.ndim - t :])
+        for a, t in zip(arrays, tails, strict=True)
+    ]
+    multi = isinstance(out_tails, list)
+    tails_out = out_tails if isinstance(out_tails, list) else [out_tails]
+    outs = [np.empty((n,) + tail) for tail in tails_out]
+    for s in range(0, n, size):
+        o = tuple(x[s : s + size] for x in outs)
+        kernel(*(f[s : s + size] for f in flat), out=o if multi else o[0])
+    shaped = [o.reshape(batch + o.shape[1:]) for o in outs]
+    return tuple(shaped) if multi else shaped[0]
+
+
+def dispatch(
+    one: Callable[..., Any],
+    many: Callable[..., Any],
+    arrays: Sequence[F64],
+    tails: Sequence[int],
+    out_tails: tuple[int, ...] | list[tuple[int, ...]],
+    batch: tuple[int, ...] | None = None,
+) -> Any:
+    """Run the single-rotation kernel ``one`` or the array kernel ``many`` on validated inputs.
+
+    ``one(*rows)`` takes each input's row as a list of floats and returns a
+    list of floats (or a tuple of them for several outputs); ``many(*arrays,
+    out=None)`` returns arrays, written into ``out`` when it is given.
+    """
+    if batch is None:
+        batch = np.broadcast_shapes(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
+    n = math.prod(batch)
+    if 0 < n <= SMALL:
+        return small(one, arrays, tails, batch, out_tails)
+    if n <= BLOCK:
+        return many(*arrays)
+    return blockwise(many, arrays, tails, batch, out_tails)

@@ -1,0 +1,10 @@
+"""Unchecked float64 kernels, one module per representation (private).
+
+Each formula lives here once: its Python-float form for one rotation
+(``name_one``, lists of floats in and out) right beside its array form
+(``name``, float64 arrays in, a new array out, or written into ``out``).
+Inputs are already validated by the public modules (finite, right shapes,
+unit quaternions where a kernel says so); kernels never raise for bad input.
+Imports point down only: ``_kernels`` uses ``rotlib._numerics`` and, inside
+the package, ``euler`` and ``axis_angle`` build on ``quaternion``.
+"""

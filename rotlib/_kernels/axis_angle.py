@@ -1,0 +1,47 @@
+"""Axis-angle kernels: every map goes through the quaternion kernels (one formula each).
+
+exp = matrix of the quaternion of the rotation vector; log = rotation vector of
+the largest-pivot quaternion of the matrix; Rodrigues' formula = matrix of the
+quaternion of (axis, angle).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import quaternion as _q
+
+F64 = NDArray[np.float64]
+
+
+def exp_one(v: list[float]) -> list[float]:
+    return _q.to_matrix_one(_q.from_rotvec_one(v))
+
+
+def exp(v: F64, out: F64 | None = None) -> F64:
+    return _q.to_matrix(_q.from_rotvec(v), out)
+
+
+def log_one(r: list[float]) -> list[float]:
+    return _q.to_rotvec_one(_q.from_matrix_one(r))
+
+
+def log(R: F64, out: F64 | None = None) -> F64:
+    return _q.to_rotvec(_q.from_matrix(R), out)
+
+
+def to_matrix_one(k: list[float], theta: float) -> list[float]:
+    return _q.to_matrix_one(_q.from_axis_angle_one(k, theta))
+
+
+def to_matrix(k: F64, theta: F64, out: F64 | None = None) -> F64:
+    return _q.to_matrix(_q.from_axis_angle(k, theta), out)
+
+
+def from_matrix_one(r: list[float]) -> tuple[list[float], float]:
+    return _q.to_axis_angle_one(_q.from_matrix_one(r))
+
+
+def from_matrix(R: F64, out: tuple[F64, F64] | None = None) -> tuple[F64, F64]:
+    return _q.to_axis_angle(_q.from_matrix(R), out)

@@ -1,0 +1,294 @@
+r"""Quaternion kernels: products, matrices, rotation vectors, rotating vectors.
+
+Scalar-first ``(w, x, y, z)``, Hamilton product. Each array kernel has its
+Python-float twin ``*_one`` right beside it (same formula, same branches).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import _numerics
+
+F64 = NDArray[np.float64]
+
+
+# ---------------------------------------------------------------------------
+# Hamilton product
+# ---------------------------------------------------------------------------
+
+
+def multiply_one(p: list[float], q: list[float]) -> list[float]:
+    pw, px, py, pz = p
+    qw, qx, qy, qz = q
+    return [
+        pw * qw - px * qx - py * qy - pz * qz,
+        pw * qx + px * qw + py * qz - pz * qy,
+        pw * qy - px * qz + py * qw + pz * qx,
+        pw * qz + px * qy - py * qx + pz * qw,
+    ]
+
+
+def multiply(p: F64, q: F64, out: F64 | None = None) -> F64:
+    pw, px, py, pz = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
+    qw, qx, qy, qz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    r = np.empty(np.broadcast_shapes(p.shape, q.shape)) if out is None else out
+    r[..., 0] = pw * qw - px * qx - py * qy - pz * qz
+    r[..., 1] = pw * qx + px * qw + py * qz - pz * qy
+    r[..., 2] = pw * qy - px * qz + py * qw + pz * qx
+    r[..., 3] = pw * qz + px * qy - py * qx + pz * qw
+    return r
+
+
+# ---------------------------------------------------------------------------
+# Sign of the double cover
+# ---------------------------------------------------------------------------
+
+
+def canonical_one(q: list[float]) -> list[float]:
+    """w > 0, or w == 0 and the first non-zero of x, y, z > 0."""
+    key = next((c for c in q if c != 0.0), 1.0)
+    return [0.0 - c for c in q] if key < 0 else q  # 0.0 - c: no negative zeros
+
+
+def canonical(q: F64) -> F64:
+    key = q[..., 0]
+    for i in (1, 2, 3):
+        key = np.where(key == 0, q[..., i], key)
+    return np.where((key < 0)[..., None], 0.0 - q, q)  # 0.0 - q: no negative zeros
+
+
+# ---------------------------------------------------------------------------
+# Quaternion -> matrix, with the normalization folded in
+# ---------------------------------------------------------------------------
+
+# Products q_i q_j for the ten pairs: ww xx yy zz wx wy wz xy xz yz.
+_I = np.array([0, 1, 2, 3, 0, 0, 0, 1, 1, 2])
+_J = np.array([0, 1, 2, 3, 1, 2, 3, 2, 3, 3])
+# Entry k of R (row-major) = (diag_k * n2 + F_k (P[A_k] + S_k P[B_k])) / n2.
+_A = np.array([2, 7, 8, 7, 1, 9, 8, 9, 1])
+_B = np.array([3, 6, 5, 6, 3, 4, 5, 4, 2])
+_S = np.array([1.0, -1.0, 1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0])
+_F = np.array([-2.0, 2.0, 2.0, 2.0, -2.0, 2.0, 2.0, 2.0, -2.0])
+
+
+def to_matrix_one(q: list[float]) -> list[float]:
+    r"""Row-major matrix of a non-zero quaternion of moderate scale (not necessarily unit).
+
+    .. math:: R = I + \frac{2}{\lVert q\rVert^2}\,(\ldots) ,
+
+    each entry a quadratic form divided by :math:`\lVert q\rVert^2` once, so
+    the normalization costs one division per entry and exact quarter turns
+    (equal components) give exact zeros and ones.
+    """
+    w, x, y, z = q
+    ww, xx, yy, zz = w * w, x * x, y * y, z * z
+    wx, wy, wz = w * x, w * y, w * z
+    xy, xz, yz = x * y, x * z, y * z
+    n2 = (ww + xx) + (yy + zz)
+    return [
+        (n2 - 2.0 * (yy + zz)) / n2, 2.0 * (xy - wz) / n2, 2.0 * (xz + wy) / n2,
+        2.0 * (xy + wz) / n2, (n2 - 2.0 * (xx + zz)) / n2, 2.0 * (yz - wx) / n2,
+        2.0 * (xz - wy) / n2, 2.0 * (yz + wx) / n2, (n2 - 2.0 * (xx + yy)) / n2,
+    ]
+
+
+def to_matrix(q: F64, out: F64 | None = None) -> F64:
+    """:func:`to_matrix_one` on arrays: (..., 4) non-zero quaternions of moderate scale."""
+    P = q[..., _I]
+    P *= q[..., _J]
+    n2 = (P[..., 0] + P[..., 1]) + (P[..., 2] + P[..., 3])
+    T = P[..., _B]
+    T *= _S
+    T += P[..., _A]
+    T *= _F
+    T[..., 0] += n2
+    T[..., 4] += n2
+    T[..., 8] += n2
+    shape = q.shape[:-1] + (3, 3)
+    if out is None:
+        out = np.empty(shape)
+    np.divide(T, n2[..., None], out=out.reshape(q.shape[:-1] + (9,)))
+    return out
+
+
+# ---------------------------------------------------------------------------
+# Matrix -> quaternion (Shepperd's largest pivot)
+# ---------------------------------------------------------------------------
+
+
+def from_matrix_one(r: list[float]) -> list[float]:
+    """Canonical unit quaternion of a row-major rotation matrix (nine floats)."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = r
+    tr = r00 + r11 + r22
+    m = 1.0 - tr
+    diag = (1.0 + tr, m + 2.0 * r00, m + 2.0 * r11, m + 2.0 * r22)
+    pivot = diag.index(max(diag))
+    if pivot == 0:
+        q = [diag[0], r21 - r12, r02 - r20, r10 - r01]
+    elif pivot == 1:
+        q = [r21 - r12, diag[1], r10 + r01, r20 + r02]
+    elif pivot == 2:
+        q = [r02 - r20, r10 + r01, diag[2], r21 + r12]
+    else:
+        q = [r10 - r01, r20 + r02, r21 + r12, diag[3]]
+    n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    return canonical_one([c / n for c in q])
+
+
+# K = 4 q q^T is linear in R: entry (i, j) of K is values[..., _K_INDEX[i, j]] below.
+_K_INDEX = np.array([[0, 4, 5, 6], [4, 1, 7, 8], [5, 7, 2, 9], [6, 8, 9, 3]])
+
+
+def from_matrix(R: F64, out: F64 | None = None) -> F64:
+    """Largest-component (Shepperd) conversion; canonical unit quaternions.
+
+    The four squares 4w^2 = 1 + tr, 4x^2 = 1 - tr + 2 R_00, ... are the
+    diagonal of K = 4 q q^T, whose off-diagonal entries are sums and
+    differences of R's off-diagonal entries. The row of K at its largest
+    diagonal entry is proportional to q with the largest possible pivot:
+    every component keeps full precision.
+    """
+    d0, d1, d2 = R[..., 0, 0], R[..., 1, 1], R[..., 2, 2]
+    tr = d0 + d1 + d2
+    m = 1.0 - tr
+    values = np.empty(R.shape[:-2] + (10,))
+    np.add(1.0, tr, out=values[..., 0])
+    values[..., 1] = m + 2.0 * d0
+    values[..., 2] = m + 2.0 * d1
+    values[..., 3] = m + 2.0 * d2
+    np.subtract(R[..., 2, 1], R[..., 1, 2], out=values[..., 4])
+    np.subtract(R[..., 0, 2], R[..., 2, 0], out=values[..., 5])
+    np.subtract(R[..., 1, 0], R[..., 0, 1], out=values[..., 6])
+    np.add(R[..., 1, 0], R[..., 0, 1], out=values[..., 7])
+    np.add(R[..., 2, 0], R[..., 0, 2], out=values[..., 8])
+    np.add(R[..., 2, 1], R[..., 1, 2], out=values[..., 9])
+    pivot = values[..., :4].argmax(axis=-1)
+    q = np.take_along_axis(values, _K_INDEX[pivot], axis=-1)
+    q /= np.sqrt(np.einsum("...i,...i->...", q, q))[..., None]
+    res = canonical(q)
+    if out is not None:
+        out[...] = res
+        return out
+    return res
+
+
+# ---------------------------------------------------------------------------
+# Rotating vectors
+# ---------------------------------------------------------------------------
+
+
+def rotate_one(q: list[float], v: list[float]) -> list[float]:
+    """v' = v + w t + u x t with t = 2 u x v, for a unit quaternion (w, u)."""
+    w, ux, uy, uz = q
+    vx, vy, vz = v
+    tx = 2.0 * (uy * vz - uz * vy)
+    ty = 2.0 * (uz * vx - ux * vz)
+    tz = 2.0 * (ux * vy - uy * vx)
+    return [
+        vx + w * tx + (uy * tz - uz * ty),
+        vy + w * ty + (uz * tx - ux * tz),
+        vz + w * tz + (ux * ty - uy * tx),
+    ]
+
+
+def rotate(q: F64, v: F64, out: F64 | None = None) -> F64:
+    w, ux, uy, uz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
+    tx = 2.0 * (uy * vz - uz * vy)
+    ty = 2.0 * (uz * vx - ux * vz)
+    tz = 2.0 * (ux * vy - uy * vx)
+    r = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,)) if out is None else out
+    r[..., 0] = vx + w * tx + (uy * tz - uz * ty)
+    r[..., 1] = vy + w * ty + (uz * tx - ux * tz)
+    r[..., 2] = vz + w * tz + (ux * ty - uy * tx)
+    return r
+
+
+# ---------------------------------------------------------------------------
+# Rotation vectors and axis-angle
+# ---------------------------------------------------------------------------
+
+
+def to_rotvec_one(q: list[float]) -> list[float]:
+    """Rotation vector of a unit quaternion; sign-invariant (canonical sign first)."""
+    w, x, y, z = canonical_one(q)
+    u = _numerics.unit_floats([x, y, z])
+    if u is None:
+        return [0.0, 0.0, 0.0]
+    s = math.hypot(x, y, z)
+    angle = 2.0 * math.atan2(s, w)
+    return [u[0] * angle, u[1] * angle, u[2] * angle]
+
+
+def to_rotvec(q: F64, out: F64 | None = None) -> F64:
+    q = canonical(q)
+    k, s = _numerics.unit_rows(q[..., 1:])
+    angle = 2.0 * np.arctan2(s, q[..., 0])
+    if out is None:
+        out = np.empty(q.shape[:-1] + (3,))
+    np.multiply(k, angle[..., None], out=out)
+    return out
+
+
+def to_axis_angle_one(q: list[float]) -> tuple[list[float], float]:
+    """(unit axis, angle in [0, pi]) of a unit quaternion; axis (1, 0, 0) at angle 0."""
+    w, x, y, z = canonical_one(q)
+    u = _numerics.unit_floats([x, y, z])
+    if u is None:
+        return [1.0, 0.0, 0.0], 0.0
+    return u, 2.0 * math.atan2(math.hypot(x, y, z), w)
+
+
+def to_axis_angle(q: F64, out: tuple[F64, F64] | None = None) -> tuple[F64, F64]:
+    q = canonical(q)
+    k, s = _numerics.unit_rows(q[..., 1:])
+    angle = 2.0 * np.arctan2(s, q[..., 0])
+    axis = np.where((s > 0)[..., None], k, [1.0, 0.0, 0.0])
+    if out is not None:
+        out[0][...] = axis
+        out[1][...] = angle
+        return out
+    return axis, angle
+
+
+def from_axis_angle_one(k: list[float], theta: float) -> list[float]:
+    """(cos theta/2, k sin theta/2) for a unit axis k."""
+    c, s = _numerics.half_sincos_float(theta)
+    return [c, k[0] * s, k[1] * s, k[2] * s]
+
+
+def from_axis_angle(k: F64, theta: F64, out: F64 | None = None) -> F64:
+    c, s = _numerics.half_sincos(theta)
+    q = np.empty(np.broadcast_shapes(k.shape[:-1], theta.shape) + (4,)) if out is None else out
+    q[..., 0] = c
+    np.multiply(k, s[..., None], out=q[..., 1:])
+    return q
+
+
+def from_rotvec_one(v: list[float]) -> list[float]:
+    """Unit quaternion of a rotation vector (finite norm)."""
+    k = _numerics.unit_floats(v)
+    if k is None:
+        return [1.0, 0.0, 0.0, 0.0]
+    return from_axis_angle_one(k, math.hypot(*v))
+
+
+def from_rotvec(v: F64, out: F64 | None = None) -> F64:
+    """Unit quaternions of rotation vectors with finite norms: (cos th/2, k sin th/2).
+
+    Through the unit axis, so tiny vectors keep their direction to full
+    precision (sin(th/2) * k with k = v / th).
+    """
+    k, theta = _numerics.unit_rows(v)
+    return from_axis_angle(k, theta, out)
+
+
+def angle_between(p: F64, q: F64) -> F64:
+    """4 atan2(|p - q'|, |p + q'|) with q' = +-q on p's hemisphere, for unit p and q."""
+    d = np.einsum("...i,...i->...", p, q)
+    q = np.where((d < 0)[..., None], -q, q)
+    return np.asarray(4.0 * np.arctan2(_numerics.norm(p - q), _numerics.norm(p + q)))

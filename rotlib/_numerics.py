@@ -1,0 +1,194 @@
+"""Scale-safe numerics under every kernel: norms, unit vectors, determinants, exact sines.
+
+The lowest layer of rotlib (public modules -> ``_batch`` -> ``_kernels`` ->
+``_numerics``): no validation, no error messages, only arithmetic on
+validated float64 values, each helper in an array form and, where the
+single-rotation path needs it, a Python-float form beside it.
+
+Scale safety: the plain ``sqrt(sum(v**2))`` overflows to inf above ~1e154 and
+underflows to 0 below ~1e-154. Rows outside ``[TINY, HUGE]`` are recomputed
+after an exact scaling by a power of two, so unit vectors keep full precision
+from the smallest subnormal to the largest finite float.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+F64 = NDArray[np.float64]
+
+TINY = 1e-150
+HUGE = 1e150
+
+SQRT_HALF = 0.7071067811865476  # the float nearest sqrt(1/2)
+HALF_PI = 0.5 * math.pi
+
+# cos and sin of k * pi / 4 (k = 0..7) and of k * pi / 2 (k = 0..3), exact to rounding:
+# cos(pi/4) and sin(pi/4) in libm differ by an ulp, these are equal.
+_HALF_COS = (1.0, SQRT_HALF, 0.0, -SQRT_HALF, -1.0, -SQRT_HALF, 0.0, SQRT_HALF)
+_HALF_SIN = (0.0, SQRT_HALF, 1.0, SQRT_HALF, 0.0, -SQRT_HALF, -1.0, -SQRT_HALF)
+_HALF_COS_A = np.array(_HALF_COS)
+_HALF_SIN_A = np.array(_HALF_SIN)
+_QUARTERS = 8  # quarter turns recognised as exact: |angle| <= 8 * (pi / 2)
+
+
+# ---------------------------------------------------------------------------
+# Norms and unit vectors
+# ---------------------------------------------------------------------------
+
+
+def _pow2_scaled(v: F64) -> tuple[F64, NDArray[np.int32]]:
+    """Rows scaled exactly by ``2**-e`` so that their largest entry is in [0.5, 1); and ``e``."""
+    _, e = np.frexp(np.abs(v).max(axis=-1))
+    return np.ldexp(v, -e[:, None]), e
+
+
+def norm(v: F64) -> F64:
+    """Euclidean norm over the last axis, without underflow or overflow."""
+    n = np.asarray(np.sqrt(np.einsum("...i,...i->...", v, v)))
+    bad = ~((n >= TINY) & (n <= HUGE))
+    if bad.any():
+        vs, e = _pow2_scaled(v[bad])
+        n[bad] = np.ldexp(np.sqrt(np.einsum("ij,ij->i", vs, vs)), e)
+    return n
+
+
+def unit_rows(v: F64) -> tuple[F64, F64]:
+    """``(v / |v|, |v|)`` over the last axis, exact for subnormal and huge rows.
+
+    Zero rows give zero unit vectors (callers decide whether that is an error).
+    Tiny and huge rows are scaled exactly into the normal range first and
+    divided by the norm of the scaled row, so the result is a unit vector to
+    rounding (dividing by a subnormal norm would not be).
+    """
+    n2 = np.einsum("...i,...i->...", v, v)
+    n = np.asarray(np.sqrt(n2))
+    bad = ~((n >= TINY) & (n <= HUGE))
+    if not bad.any():
+        return v / n[..., None], n
+    out = np.divide(v, n[..., None], out=np.zeros(v.shape), where=~bad[..., None])
+    vs, e = _pow2_scaled(v[bad])
+    ns = np.sqrt(np.einsum("ij,ij->i", vs, vs))
+    ok = ns > 0
+    out[bad] = np.where(ok[:, None], vs / np.where(ok, ns, 1.0)[:, None], 0.0)
+    n[bad] = np.ldexp(ns, e)
+    return out, n
+
+
+def norm_floats(*c: float) -> float:
+    """Euclidean norm of a few floats, scale-safe (``math.hypot``)."""
+    return math.hypot(*c)
+
+
+def unit_floats(c: list[float]) -> list[float] | None:
+    """``c / |c|`` for a few floats; None for a zero vector.
+
+    Tiny and huge vectors are first scaled exactly by a power of two, so the
+    result is a unit vector to rounding at every scale.
+    """
+    n = math.hypot(*c)
+    if TINY <= n <= HUGE:
+        return [x / n for x in c]
+    if n == 0.0:
+        return None
+    e = math.frexp(max(abs(x) for x in c))[1]
+    s = [math.ldexp(x, -e) for x in c]
+    n = math.hypot(*s)
+    return [x / n for x in s]
+
+
+# ---------------------------------------------------------------------------
+# Matrices
+# ---------------------------------------------------------------------------
+
+
+def matrix_scale(M: F64) -> F64:
+    """Power of two per (..., 3, 3) matrix that brings its largest entry into [0.5, 1) (1 for 0)."""
+    m = np.abs(M).max(axis=(-2, -1)) if M.size else np.zeros(M.shape[:-2])
+    _, e = np.frexp(m)
+    return np.asarray(np.ldexp(1.0, -e))
+
+
+def det3(R: F64) -> F64:
+    """Determinant of (..., 3, 3) arrays by the triple product (no LAPACK call)."""
+    a, b, c = R[..., 0, :], R[..., 1, :], R[..., 2, :]
+    return (
+        a[..., 0] * (b[..., 1] * c[..., 2] - b[..., 2] * c[..., 1])
+        - a[..., 1] * (b[..., 0] * c[..., 2] - b[..., 2] * c[..., 0])
+        + a[..., 2] * (b[..., 0] * c[..., 1] - b[..., 1] * c[..., 0])
+    )
+
+
+def orthogonality_error(R: F64) -> F64:
+    """max |R^T R - I| per matrix from the six column dot products (NaN if they overflow)."""
+    c0, c1, c2 = R[..., :, 0], R[..., :, 1], R[..., :, 2]
+    err = np.asarray(np.abs(np.einsum("...i,...i->...", c0, c0) - 1.0))
+    for a, b in ((c1, c1), (c2, c2)):
+        err = np.fmax(err, np.abs(np.einsum("...i,...i->...", a, b) - 1.0))
+    for a, b in ((c0, c1), (c0, c2), (c1, c2)):
+        err = np.fmax(err, np.abs(np.einsum("...i,...i->...", a, b)))
+    # inf - inf in an overflowing dot product is NaN: report it as inf (not a rotation).
+    return np.where(np.isnan(err), np.inf, err)
+
+
+def is_rotation_floats(r: list[float], atol: float) -> bool:
+    """The rotation test of ``_validate`` on nine floats (row-major); False on NaN."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = r
+    errs = (
+        abs(r00 * r00 + r10 * r10 + r20 * r20 - 1.0),
+        abs(r01 * r01 + r11 * r11 + r21 * r21 - 1.0),
+        abs(r02 * r02 + r12 * r12 + r22 * r22 - 1.0),
+        abs(r00 * r01 + r10 * r11 + r20 * r21),
+        abs(r00 * r02 + r10 * r12 + r20 * r22),
+        abs(r01 * r02 + r11 * r12 + r21 * r22),
+    )
+    det = r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20) + r02 * (r10 * r21 - r11 * r20)
+    # written so that NaN fails every comparison
+    return all(e <= atol for e in errs) and det > 0.0
+
+
+# ---------------------------------------------------------------------------
+# Sines and cosines, exact at exact quarter turns
+# ---------------------------------------------------------------------------
+
+
+def half_sincos(angle: F64) -> tuple[F64, F64]:
+    r"""``(cos(angle / 2), sin(angle / 2))``, exact where ``angle`` is a float multiple of pi/2.
+
+    An angle equal to ``k * (pi / 2)`` in float64 (|k| <= 8) is taken as the
+    exact quarter turn it names: its half-angle cosine and sine come from a
+    table, so that the matrices built from them have exact zeros and ones.
+    """
+    h = 0.5 * angle
+    c, s = np.asarray(np.cos(h)), np.asarray(np.sin(h))
+    k = np.rint(angle * (1.0 / HALF_PI))
+    exact = (k * HALF_PI == angle) & (np.abs(k) <= _QUARTERS)
+    if exact.any():
+        i = k[exact].astype(np.int64) % 8
+        c[exact] = _HALF_COS_A[i]
+        s[exact] = _HALF_SIN_A[i]
+    return c, s
+
+
+def half_sincos_float(angle: float) -> tuple[float, float]:
+    """:func:`half_sincos` for one Python float."""
+    k = round(angle / HALF_PI)
+    if k * HALF_PI == angle and abs(k) <= _QUARTERS:
+        return _HALF_COS[k % 8], _HALF_SIN[k % 8]
+    h = 0.5 * angle
+    return math.cos(h), math.sin(h)
+
+
+def sincos(angle: F64) -> tuple[F64, F64]:
+    """``(cos(angle), sin(angle))`` with exact 0 and +-1 at float multiples of pi/2."""
+    c, s = np.asarray(np.cos(angle)), np.asarray(np.sin(angle))
+    k = np.rint(angle * (1.0 / HALF_PI))
+    exact = (k * HALF_PI == angle) & (np.abs(k) <= _QUARTERS)
+    if exact.any():
+        i = (k[exact].astype(np.int64) % 4) * 2
+        c[exact] = _HALF_COS_A[i]
+        s[exact] = _HALF_SIN_A[i]
+    return c, s

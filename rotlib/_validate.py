@@ -1,0 +1,349 @@
+"""The error contract and the one tolerance rule (see ``book/conventions.md``).
+
+Every public function turns its inputs into float64 arrays here, and every
+error names the argument and what is wrong with it (a :class:`ValueError`).
+The checks are single cheap passes over the data: one conversion, one shape
+check, one finiteness reduction.
+
+What counts as a rotation (:func:`rotation_tolerance`): a matrix ``R`` whose
+six column dot products are within ``atol`` of those of the identity,
+``max |R^T R - I| <= atol``, and whose determinant is positive; by default
+``atol = max(1e-9, 8 eps)``, with ``eps`` the machine epsilon of the input's
+floating type (float64 for integers, lists and everything else): 1e-9 for
+float64, 9.5e-7 for float32, 7.8e-3 for float16. ``is_rotation_matrix``,
+``check_rotation_matrix`` and every conversion apply this same rule.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _numerics
+
+F64 = NDArray[np.float64]
+
+
+def _describe(tail: tuple[int, ...]) -> str:
+    return "(" + ", ".join(["..."] + [str(n) for n in tail]) + ")"
+
+
+def as_array(x: ArrayLike, name: str, tail: tuple[int, ...] = ()) -> F64:
+    """Return ``x`` as a float64 array whose trailing dimensions are ``tail``.
+
+    Raises :class:`ValueError` naming ``name`` if ``x`` is ragged, not real
+    numeric, too large for float64, has the wrong trailing shape, or contains
+    NaN or infinity. The input is never modified; the result may share memory
+    with it, so callers must not write into it.
+    """
+    if isinstance(x, np.ndarray):
+        arr = x
+    else:
+        try:
+            arr = np.asarray(x)
+        except (ValueError, TypeError) as exc:
+            raise ValueError(
+                f"{name} must be a (nested) list or array of real numbers of a regular "
+                f"shape, got {type(x).__name__} that NumPy cannot convert ({exc})"
+            ) from None
+    kind = arr.dtype.kind
+    if kind != "f" or arr.dtype != np.float64:
+        if kind == "c":
+            raise ValueError(f"{name} must be real, got a complex array")
+        if kind not in "biufO":  # strings, dates, structured data: not numbers
+            raise ValueError(f"{name} must be an array of real numbers, got dtype {arr.dtype}")
+        try:
+            arr = arr.astype(np.float64)
+        except OverflowError:
+            raise ValueError(f"{name} contains a number too large for float64") from None
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"{name} must be an array of real numbers, got dtype {arr.dtype}"
+            ) from None
+    if tail:
+        n = len(tail)
+        if arr.ndim < n or arr.shape[arr.ndim - n :] != tail:
+            raise ValueError(f"{name} must have shape {_describe(tail)}, got shape {arr.shape}")
+    # One reduction: a finite sum proves every entry finite. A non-finite sum
+    # means a NaN or inf entry, or an overflowing sum; the exact test decides.
+    if not math.isfinite(arr.sum()) and not np.isfinite(arr).all():
+        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
+    return arr
+
+
+def as_flag(value: object, name: str) -> bool:
+    """A boolean argument: ``True``/``False`` (or NumPy bools), anything else raises."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ValueError(f"{name} must be True or False, got {value!r}")
+
+
+def as_choice(value: object, name: str, choices: tuple[str, ...]) -> str:
+    """A string argument from a fixed set."""
+    if isinstance(value, str) and value in choices:
+        return value
+    listed = " or ".join(repr(c) for c in choices)
+    raise ValueError(f"{name} must be {listed}, got {value!r}")
+
+
+def as_tolerance(atol: object, name: str = "atol") -> float:
+    """A tolerance: a finite real number >= 0."""
+    if isinstance(atol, (bool, np.bool_)) or not isinstance(atol, (numbers.Real, np.floating, np.integer)):
+        raise ValueError(f"{name} must be a real number >= 0, got {atol!r}")
+    tol = float(atol)
+    if not math.isfinite(tol) or tol < 0:
+        raise ValueError(f"{name} must be a finite number >= 0, got {atol!r}")
+    return tol
+
+
+def rotation_tolerance(x: object) -> float:
+    """The default tolerance for accepting ``x`` as a rotation matrix (the one rule).
+
+    ``max(1e-9, 8 eps)``, ``eps`` the machine epsilon of ``x``'s floating dtype
+    (float64 for anything that is not a float array): 1e-9 for float64, about
+    9.5e-7 for float32 (rounding a rotation to float32 alone costs ~1e-7) and
+    7.8e-3 for float16.
+    """
+    dtype = getattr(x, "dtype", None)
+    if dtype is not None and dtype.kind == "f" and dtype.itemsize < 8:
+        return max(1e-9, 8.0 * float(np.finfo(dtype).eps))
+    return 1e-9
+
+
+def rotation_problem(R: F64, atol: float) -> str | None:
+    """Describe why ``R`` (float64, (..., 3, 3)) is not a batch of rotations, or None."""
+    if R.size == 0:
+        return None
+    err = _numerics.orthogonality_error(R)
+    bad = ~(err <= atol)
+    if bad.any():
+        i = int(np.argmax(bad.ravel()))
+        worst = float(err.max())
+        idx = tuple(int(j) for j in np.unravel_index(i, err.shape)) if err.ndim else ()
+        where = f" at index {idx}" if idx else ""
+        return (
+            f"is not orthogonal: |R^T R - I| = {float(err.ravel()[i]):.3g}{where} "
+            f"(worst {worst:.3g}) exceeds the tolerance {atol:.3g}"
+        )
+    det = _numerics.det3(R)
+    if not (det > 0).all():
+        neg = np.argwhere(~(det > 0))
+        where = f" at index {tuple(int(j) for j in neg[0])}" if det.ndim else ""
+        return f"has determinant -1{where}: a reflection, not a rotation"
+    return None
+
+
+def is_rotation(R: F64, atol: float) -> NDArray[np.bool_]:
+    """The rule itself, per matrix: orthogonality error <= atol and positive determinant."""
+    return (_numerics.orthogonality_error(R) <= atol) & (_numerics.det3(R) > 0)
+
+
+BLOCK_CHECK = 4096
+
+
+def check_rotations(arr: F64, name: str, tol: float) -> F64:
+    """Raise unless the float64 (..., 3, 3) array ``arr`` holds rotations; return it."""
+    if arr.size > 9 * BLOCK_CHECK:
+        # Large batches: a cheap pass block by block (in cache); the full
+        # diagnosis below runs only to word the error.
+        flat = arr.reshape(-1, 3, 3)
+        if all(
+            is_rotation(b, tol).all()
+            for b in (flat[s : s + BLOCK_CHECK] for s in range(0, flat.shape[0], BLOCK_CHECK))
+        ):
+            return arr
+    problem = rotation_problem(arr, tol)
+    if problem is not None:
+        raise ValueError(f"{name} {problem}")
+    return arr
+
+
+def as_rotation_matrix(R: ArrayLike, name: str = "R", atol: float | None = None) -> F64:
+    """Validate a (batch of) rotation matrices under the tolerance rule; return float64."""
+    arr = as_array(R, name, (3, 3))
+    tol = rotation_tolerance(R if isinstance(R, np.ndarray) else None) if atol is None else atol
+    return check_rotations(arr, name, tol)
+
+
+def rotation_input(R: ArrayLike, name: str = "R") -> tuple[list[float] | None, F64]:
+    """Validate rotation matrices: ``(nine floats, array)`` for one matrix, ``(None, array)`` else.
+
+    A single matrix is checked in Python floats; a batch, or a single matrix
+    that fails that check, gets the full check, which raises with the
+    diagnosis.
+    """
+    arr = as_array(R, name, (3, 3))
+    tol = rotation_tolerance(R if isinstance(R, np.ndarray) else None)
+    if arr.ndim == 2:
+        r = arr.ravel().tolist()
+        if _numerics.is_rotation_floats(r, tol):
+            return r, arr
+    return None, check_rotations(arr, name, tol)
+
+
+def as_quaternion(q: ArrayLike, name: str = "q") -> F64:
+    """Validate quaternions (..., 4) (not normalized)."""
+    return as_array(q, name, (4,))
+
+
+def unit_quaternion(arr: F64, name: str = "q") -> F64:
+    """Normalize validated float64 quaternions at any scale; a zero one raises."""
+    u, n = _numerics.unit_rows(arr)
+    if not (n > 0).all():
+        raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
+    return u
+
+
+def unit_quaternion_floats(q: list[float], name: str = "q") -> list[float]:
+    """:func:`unit_quaternion` for four Python floats."""
+    u = _numerics.unit_floats(q)
+    if u is None:
+        raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
+    return u
+
+
+def broadcast_batch(*args: tuple[str, F64, int]) -> tuple[int, ...]:
+    """The common batch shape of ``(name, array, trailing ndim)`` triples, or a named error."""
+    shapes = [a.shape[: a.ndim - t] for _, a, t in args]
+    try:
+        return np.broadcast_shapes(*shapes)
+    except ValueError:
+        described = ", ".join(f"{n} with batch shape {s}" for (n, _, _), s in zip(args, shapes, strict=True))
+        raise ValueError(f"batch shapes do not broadcast: {described}") from None
+
+
+def as_size(size: Any, name: str = "size") -> tuple[int, ...]:
+    """A batch size: None (a single item), a non-negative int, or a tuple of them."""
+    if size is None:
+        return ()
+    items = size if isinstance(size, (tuple, list)) else (size,)
+    out = []
+    for s in items:
+        if isinstance(s, (bool, np.bool_)) or not isinstance(s, (numbers.Integral, np.integer)) or s < 0:
+            raise ValueError(f"{name} must be None, a non-negative int or a tuple of them, got {size!r}")
+        out.append(int(s))
+    return tuple(out)
+
+
+def as_rng(rng: Any, name: str = "rng") -> np.random.Generator:
+    """A random generator from None, a non-negative int seed or a Generator."""
+    if isinstance(rng, np.random.Generator):
+        return rng
+    if rng is None or (
+        isinstance(rng, (numbers.Integral, np.integer)) and not isinstance(rng, (bool, np.bool_)) and rng >= 0
+    ):
+        return np.random.default_rng(rng)
+    raise ValueError(f"{name} must be None, a non-negative int seed or a numpy.random.Generator, got {rng!r}")
+
+
+# ---------------------------------------------------------------------------
+# The single-rotation fast path: one rotation as Python floats
+# ---------------------------------------------------------------------------
+
+
+def floats(x: object, n: int) -> list[float] | None:
+    """``x`` as ``n`` finite Python floats when it is one flat vector of them, else None.
+
+    Accepts a list or tuple of ``n`` real numbers or a float64 array of shape
+    ``(n,)``; anything else (batches, other dtypes, non-finite values) returns
+    None and takes the full validation, which raises with the usual messages.
+    """
+    if isinstance(x, np.ndarray):
+        if x.shape != (n,) or x.dtype != np.float64:
+            return None
+        vals: list[float] = x.tolist()
+    elif isinstance(x, (list, tuple)) and len(x) == n:
+        try:
+            vals = [float(v) for v in x if isinstance(v, (float, int))]
+        except OverflowError:
+            return None
+        if len(vals) != n:
+            return None
+    else:
+        return None
+    if not math.isfinite(math.fsum(vals)) and not all(math.isfinite(v) for v in vals):
+        return None
+    return vals
+
+
+def floats33(x: object) -> list[float] | None:
+    """Nine row-major floats of one 3 x 3 matrix given as nested lists or a (3, 3) array."""
+    if isinstance(x, np.ndarray):
+        if x.shape != (3, 3) or x.dtype != np.float64:
+            return None
+        vals: list[float] = x.ravel().tolist()
+    elif isinstance(x, (list, tuple)) and len(x) == 3:
+        vals = []
+        for row in x:
+            r = floats(row, 3)
+            if r is None:
+                return None
+            vals += r
+    else:
+        return None
+    if not all(math.isfinite(v) for v in vals):
+        return None
+    return vals
+
+
+def rotation_floats(x: object) -> list[float] | None:
+    """Nine floats of one matrix that passes the rotation rule (float64 tolerance), else None."""
+    r = floats33(x)
+    if r is not None and _numerics.is_rotation_floats(r, 1e-9):
+        return r
+    return None
+
+
+_Q_LO, _Q_HI = 1e-290, 1e290
+
+
+def moderate_quaternion(q: F64, name: str = "q") -> F64:
+    """Non-zero quaternions whose squared norms neither underflow nor overflow.
+
+    Rows outside that range are rescaled exactly by a power of two (the
+    rotation is unchanged); a zero quaternion raises.
+    """
+    if q.size == 0:
+        return q
+    n2 = np.einsum("...i,...i->...", q, q)
+    if n2.min() >= _Q_LO and n2.max() <= _Q_HI:
+        return q
+    u, n = _numerics.unit_rows(q)
+    if not (n > 0).all():
+        raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
+    bad = ~((n2 >= _Q_LO) & (n2 <= _Q_HI))
+    return np.where(bad[..., None], u, q)
+
+
+def moderate_quaternion_floats(q: list[float], name: str = "q") -> list[float]:
+    """:func:`moderate_quaternion` for four floats."""
+    n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]
+    if _Q_LO <= n2 <= _Q_HI:
+        return q
+    return unit_quaternion_floats(q, name)
+
+
+def matrix(vals: list[float]) -> F64:
+    """A (3, 3) float64 array from nine row-major floats."""
+    return np.array(vals, dtype=np.float64).reshape(3, 3)
+
+
+def unit_axis(axis: ArrayLike, angle: ArrayLike) -> tuple[F64, F64]:
+    """Validate (axis, angle); return unit axes (any scale) and float64 angles.
+
+    A zero axis is accepted only with a zero angle (the identity); it becomes (1, 0, 0).
+    """
+    k = as_array(axis, "axis", (3,))
+    theta = as_array(angle, "angle")
+    batch = broadcast_batch(("axis", k, 1), ("angle", theta, 0))
+    u, n = _numerics.unit_rows(k)
+    zero = n == 0
+    if zero.any():
+        if (np.broadcast_to(zero, batch) & (theta != 0)).any():
+            raise ValueError("axis is a zero vector while angle is non-zero: no rotation axis")
+        u = np.where(zero[..., None], [1.0, 0.0, 0.0], u)
+    return u, theta
