@@ -34,6 +34,7 @@ book: $(STAMP) student
 ## (strict, as `make book`; the notebook cache makes a rebuild cheap).
 test: $(STAMP) book
 	$(BIN)/ruff check rotlib tests tools benchmarks
+	$(BIN)/mypy
 	$(BIN)/python -m pytest -n 2 --dist loadgroup tests rotlib notebooks --nbmake --nbmake-timeout=300
 
 ## Speed of rotlib against SciPy (N = 1 and N = 10**6, same data, same run). Not part of test.

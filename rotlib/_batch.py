@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -34,7 +34,8 @@ def rows(a: F64, t: int, batch: tuple[int, ...]) -> list[list[float]]:
     """The rows of a validated array as Python floats, broadcast to ``batch``."""
     tail = a.shape[a.ndim - t :]
     b = np.broadcast_to(a, batch + tail).reshape((-1, math.prod(tail)))
-    return b.tolist()  # type: ignore[no-any-return]
+    out: list[list[float]] = b.tolist()
+    return out
 
 
 def small(
@@ -93,15 +94,27 @@ def dispatch(
     many: Callable[..., Any],
     arrays: Sequence[F64],
     tails: Sequence[int],
+    out_tails: tuple[int, ...],
+    batch: tuple[int, ...] | None = None,
+) -> F64:
+    """Run the single-rotation kernel ``one`` or the array kernel ``many`` on validated inputs.
+
+    ``one(*rows)`` takes each input's row as a list of floats (a float for an
+    input without trailing dimensions) and returns a list of floats (a tuple
+    of them for several outputs); ``many(*arrays, out=None)`` returns arrays,
+    written into ``out`` when it is given.
+    """
+    return cast(F64, _dispatch(one, many, arrays, tails, out_tails, batch))
+
+
+def _dispatch(
+    one: Callable[..., Any],
+    many: Callable[..., Any],
+    arrays: Sequence[F64],
+    tails: Sequence[int],
     out_tails: tuple[int, ...] | list[tuple[int, ...]],
     batch: tuple[int, ...] | None = None,
 ) -> Any:
-    """Run the single-rotation kernel ``one`` or the array kernel ``many`` on validated inputs.
-
-    ``one(*rows)`` takes each input's row as a list of floats and returns a
-    list of floats (or a tuple of them for several outputs); ``many(*arrays,
-    out=None)`` returns arrays, written into ``out`` when it is given.
-    """
     if batch is None:
         batch = np.broadcast_shapes(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
     n = math.prod(batch)
@@ -110,3 +123,15 @@ def dispatch(
     if n <= BLOCK:
         return many(*arrays)
     return blockwise(many, arrays, tails, batch, out_tails)
+
+
+def dispatch_pair(
+    one: Callable[..., Any],
+    many: Callable[..., Any],
+    arrays: Sequence[F64],
+    tails: Sequence[int],
+    out_tails: list[tuple[int, ...]],
+    batch: tuple[int, ...] | None = None,
+) -> tuple[F64, F64]:
+    """:func:`dispatch` for kernels with two outputs."""
+    return cast("tuple[F64, F64]", _dispatch(one, many, arrays, tails, out_tails, batch))

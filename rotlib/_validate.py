@@ -233,10 +233,10 @@ def as_rng(rng: Any, name: str = "rng") -> np.random.Generator:
     """A random generator from None, a non-negative int seed or a Generator."""
     if isinstance(rng, np.random.Generator):
         return rng
-    if rng is None or (
-        isinstance(rng, (numbers.Integral, np.integer)) and not isinstance(rng, (bool, np.bool_)) and rng >= 0
-    ):
-        return np.random.default_rng(rng)
+    if rng is None:
+        return np.random.default_rng()
+    if isinstance(rng, (numbers.Integral, np.integer)) and not isinstance(rng, (bool, np.bool_)) and int(rng) >= 0:
+        return np.random.default_rng(int(rng))
     raise ValueError(f"{name} must be None, a non-negative int seed or a numpy.random.Generator, got {rng!r}")
 
 

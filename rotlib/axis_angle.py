@@ -212,4 +212,4 @@ def from_matrix(R: ArrayLike) -> tuple[F64, F64]:
         axis, angle = _aa.from_matrix_one(r)
         return np.array(axis), np.array(angle)
     Ra = _validate.as_rotation_matrix(R, "R")
-    return _batch.dispatch(_aa.from_matrix_one, _aa.from_matrix, [Ra], [2], [(3,), ()])
+    return _batch.dispatch_pair(_aa.from_matrix_one, _aa.from_matrix, [Ra], [2], [(3,), ()])

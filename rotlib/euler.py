@@ -259,7 +259,7 @@ def from_matrix(R: ArrayLike, seq: str, degrees: bool = False) -> F64:
         Ra = _validate.as_rotation_matrix(R, "R")
         kernels = (partial(_e.from_matrix_one, axes=axes, intrinsic=intrinsic),
                    partial(_e.from_matrix, axes=axes, intrinsic=intrinsic))
-        angles, lock = _batch.dispatch(*kernels, [Ra], [2], [(3,), ()])
+        angles, lock = _batch.dispatch_pair(*kernels, [Ra], [2], [(3,), ()])
         locked = lock != 0
     _warn_locked(locked, seq, "matrices")
     return np.rad2deg(angles) if deg else angles
@@ -326,7 +326,7 @@ def from_quaternion(q: ArrayLike, seq: str, degrees: bool = False) -> F64:
         qa = _validate.unit_quaternion(_validate.as_quaternion(q, "q"), "q")
         kernels = (partial(_e.from_quaternion_one, axes=axes, intrinsic=intrinsic),
                    partial(_e.from_quaternion, axes=axes, intrinsic=intrinsic))
-        angles, lock = _batch.dispatch(*kernels, [qa], [1], [(3,), ()])
+        angles, lock = _batch.dispatch_pair(*kernels, [qa], [1], [(3,), ()])
         locked = lock != 0
     _warn_locked(locked, seq, "quaternions")
     return np.rad2deg(angles) if deg else angles

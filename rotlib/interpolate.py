@@ -97,8 +97,8 @@ def slerp(q0: ArrayLike, q1: ArrayLike, t: ArrayLike, shortest: bool = True) -> 
     if one is not None:
         return np.array(_i.slerp_one(*one, flag))
     a, b, tt, batch = _endpoints(q0, q1, t)
-    one, many = partial(_i.slerp_one, shortest=flag), partial(_i.slerp, shortest=flag)
-    return _batch.dispatch(one, many, [a, b, tt], [1, 1, 0], (4,), batch)
+    kernels = partial(_i.slerp_one, shortest=flag), partial(_i.slerp, shortest=flag)
+    return _batch.dispatch(*kernels, [a, b, tt], [1, 1, 0], (4,), batch)
 
 
 def nlerp(q0: ArrayLike, q1: ArrayLike, t: ArrayLike, shortest: bool = True) -> F64:

@@ -316,7 +316,7 @@ def to_axis_angle(q: ArrayLike) -> tuple[F64, F64]:
         axis, angle = _q.to_axis_angle_one(_validate.unit_quaternion_floats(qf))
         return np.array(axis), np.array(angle)
     u = _unit(q)
-    return _batch.dispatch(_q.to_axis_angle_one, _q.to_axis_angle, [u], [1], [(3,), ()])
+    return _batch.dispatch_pair(_q.to_axis_angle_one, _q.to_axis_angle, [u], [1], [(3,), ()])
 
 
 def from_rotvec(rotvec: ArrayLike) -> F64:

@@ -100,7 +100,7 @@ def relative_angle(R1: F64, R2: F64, out: F64 | None = None) -> F64:
     b0, b1, b2 = R2[..., :, 0], R2[..., :, 1], R2[..., :, 2]
 
     def dot(u: F64, v: F64) -> F64:
-        return np.einsum("...i,...i->...", u, v)
+        return np.asarray(np.einsum("...i,...i->...", u, v))
 
     c = 0.5 * (dot(a0, b0) + dot(a1, b1) + dot(a2, b2) - 1.0)
     sx = dot(a2, b1) - dot(a1, b2)
