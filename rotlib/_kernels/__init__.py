@@ -1,5 +1,12 @@
-"""Private kernels: formulas on validated float64 arrays, no checks.
+"""Unchecked float64 kernels, one module per representation (private).
 
-The public modules (:mod:`rotlib.so3`, :mod:`rotlib.quaternion`, ...) validate
-their arguments and call these. Kernels import nothing from the public modules.
+Each formula lives here once: its Python-float form for one rotation
+(``name_one``, lists of floats in and out) right beside its array form
+(``name``, float64 arrays in, a new array out, or written into ``out``).
+Inputs are already validated by the public modules (finite, right shapes,
+unit quaternions where a kernel says so); kernels never raise for bad input.
+Imports point down only: ``_kernels`` uses ``rotlib._numerics`` and, inside
+the package, ``euler`` and ``axis_angle`` build on ``quaternion``. ``mean`` (chordal
+means, Wahba/Kabsch) and ``kinematics`` (body-rate integration, on ``quaternion``)
+work on whole sets or trajectories and have no single-rotation twin.
 """

@@ -9,21 +9,14 @@ Over a step of length :math:`\Delta t` with constant body rate :math:`\omega`,
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import NDArray
+
+from .quaternion import multiply
+
+F64 = NDArray[np.float64]
 
 
-def _qmul(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Hamilton product of (..., 4) arrays (scalar first)."""
-    pw, px, py, pz = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
-    qw, qx, qy, qz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    out = np.empty(np.broadcast_shapes(p.shape, q.shape))
-    out[..., 0] = pw * qw - px * qx - py * qy - pz * qz
-    out[..., 1] = pw * qx + px * qw + py * qz - pz * qy
-    out[..., 2] = pw * qy - px * qz + py * qw + pz * qx
-    out[..., 3] = pw * qz + px * qy - py * qx + pz * qw
-    return out
-
-
-def increments(theta: np.ndarray) -> np.ndarray:
+def increments(theta: F64) -> F64:
     r"""Unit quaternions :math:`(\cos\frac{|\theta|}{2}, \frac{\theta}{|\theta|}\sin\frac{|\theta|}{2})`
     of rotation vectors ``theta`` (..., 3), exact near 0 (ratio 1/2 there)."""
     n = np.sqrt(np.einsum("...i,...i->...", theta, theta))
@@ -36,7 +29,7 @@ def increments(theta: np.ndarray) -> np.ndarray:
     return out
 
 
-def integrate(q0: np.ndarray, theta: np.ndarray) -> np.ndarray:
+def integrate(q0: F64, theta: F64) -> F64:
     r"""Orientations :math:`q_0, q_0 \otimes \delta_0, q_0 \otimes \delta_0 \otimes \delta_1, \dots`
 
     ``q0`` (..., 4) unit quaternions, ``theta`` (..., n, 3) the rotation vectors
@@ -53,11 +46,11 @@ def integrate(q0: np.ndarray, theta: np.ndarray) -> np.ndarray:
     d = 1
     while d < n:
         head = P[..., :d, :]
-        tail = _qmul(P[..., : n - d, :], P[..., d:, :])
+        tail = multiply(P[..., : n - d, :], P[..., d:, :])
         P = np.concatenate([np.broadcast_to(head, tail.shape[:-2] + head.shape[-2:]), tail], axis=-2)
         P /= np.sqrt(np.einsum("...i,...i->...", P, P))[..., None]
         d *= 2
-    out = _qmul(q0[..., None, :], P)
+    out = multiply(q0[..., None, :], P)
     out /= np.sqrt(np.einsum("...i,...i->...", out, out))[..., None]
     start = np.broadcast_to(q0[..., None, :], out.shape[:-2] + (1, 4))
     return np.concatenate([start, out], axis=-2)

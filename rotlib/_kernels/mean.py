@@ -6,28 +6,24 @@ chordal mean, the weighted sum of outer products :math:`a_i b_i^\top` for
 Wahba's problem. The maximizer is the projection of :math:`B` onto SO(3),
 computed here by SVD (:func:`project`). The quaternion form of the chordal
 mean is the dominant eigenvector of :math:`\sum_i w_i q_i q_i^\top`
-(:func:`quaternion_mean`).
+(:func:`quaternion_mean`). These work on whole sets, so they have no
+Python-float twin for a single rotation.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import NDArray
 
+from .._numerics import det3
+
+F64 = NDArray[np.float64]
 EPS = float(np.finfo(np.float64).eps)
 GAP_TOL = 64 * EPS
 """Relative gap below which the maximizer is taken as not unique."""
 
 
-def _det3(M: np.ndarray) -> np.ndarray:
-    a, b, c = M[..., 0, :], M[..., 1, :], M[..., 2, :]
-    return (
-        a[..., 0] * (b[..., 1] * c[..., 2] - b[..., 2] * c[..., 1])
-        - a[..., 1] * (b[..., 0] * c[..., 2] - b[..., 2] * c[..., 0])
-        + a[..., 2] * (b[..., 0] * c[..., 1] - b[..., 1] * c[..., 0])
-    )
-
-
-def project(B: np.ndarray):
+def project(B: F64) -> tuple[F64, F64]:
     r"""Rotation maximizing :math:`\operatorname{tr}(R^\top B)`, and its uniqueness gap.
 
     With :math:`B = U \Sigma V^\top` and :math:`d = \operatorname{sign}\det(U V^\top)`,
@@ -38,7 +34,7 @@ def project(B: np.ndarray):
     Returns ``(R, gap)`` with shapes ``(..., 3, 3)`` and ``(...)``.
     """
     U, s, Vt = np.linalg.svd(B)
-    d = np.sign(_det3(U) * _det3(Vt))
+    d = np.sign(det3(U) * det3(Vt))
     d = np.where(d == 0, 1.0, d)
     U = U.copy()
     U[..., :, 2] *= d[..., None]
@@ -51,13 +47,13 @@ def project(B: np.ndarray):
     return R, gap
 
 
-def matrix_mean(R: np.ndarray, w: np.ndarray):
+def matrix_mean(R: F64, w: F64) -> tuple[F64, F64]:
     """Chordal L2 mean of ``R`` (..., n, 3, 3) with normalized weights ``w`` (..., n)."""
     B = np.einsum("...n,...nij->...ij", w, R)
     return project(B)
 
 
-def quaternion_mean(q: np.ndarray, w: np.ndarray):
+def quaternion_mean(q: F64, w: F64) -> tuple[F64, F64]:
     r"""Markley's mean: dominant eigenvector of :math:`K = \sum_i w_i q_i q_i^\top`.
 
     ``q`` (..., n, 4) unit quaternions, ``w`` (..., n) normalized weights.
@@ -72,7 +68,7 @@ def quaternion_mean(q: np.ndarray, w: np.ndarray):
     return vec[..., :, 3], gap
 
 
-def wahba(a: np.ndarray, b: np.ndarray, w: np.ndarray):
+def wahba(a: F64, b: F64, w: F64) -> tuple[F64, F64]:
     r"""Weighted Kabsch: the rotation maximizing :math:`\sum_i w_i\, a_i \cdot R b_i`.
 
     ``a``, ``b`` (..., n, 3), ``w`` (..., n). Returns ``(R, gap)`` as :func:`project`,
@@ -82,7 +78,7 @@ def wahba(a: np.ndarray, b: np.ndarray, w: np.ndarray):
     return project(B)
 
 
-def minimal_rotation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def minimal_rotation(a: F64, b: F64) -> F64:
     r"""Smallest rotation turning the direction of ``b`` into that of ``a``, as a matrix.
 
     ``a``, ``b`` (..., 3), non-zero. Axis :math:`b \times a`, angle
@@ -109,4 +105,12 @@ def minimal_rotation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     K[..., 1, 0], K[..., 2, 0], K[..., 2, 1] = z, -y, x
     sin = np.sin(angle)[..., None, None]
     vers = (2.0 * np.sin(0.5 * angle) ** 2)[..., None, None]
-    return np.eye(3) + sin * K + vers * np.matmul(K, K)
+    out: F64 = np.eye(3) + sin * K + vers * np.matmul(K, K)
+    return out
+
+
+def rms_residual(a: F64, b: F64, R: F64, w: F64) -> F64:
+    r"""Weighted RMS of :math:`|a_i - R b_i|` over the set axis (weights ``w`` sum to 1)."""
+    res = a - np.einsum("...ij,...nj->...ni", R, b)
+    out: F64 = np.sqrt(np.einsum("...n,...n->...", w, np.einsum("...i,...i->...", res, res)))
+    return out
