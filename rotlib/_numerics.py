@@ -52,7 +52,8 @@ def norm(v: F64) -> F64:
     bad = ~((n >= TINY) & (n <= HUGE))
     if bad.any():
         vs, e = _pow2_scaled(v[bad])
-        n[bad] = np.ldexp(np.sqrt(np.einsum("ij,ij->i", vs, vs)), e)
+        with np.errstate(over="ignore"):  # a norm above the float limit is inf
+            n[bad] = np.ldexp(np.sqrt(np.einsum("ij,ij->i", vs, vs)), e)
     return n
 
 
@@ -74,7 +75,8 @@ def unit_rows(v: F64) -> tuple[F64, F64]:
     ns = np.sqrt(np.einsum("ij,ij->i", vs, vs))
     ok = ns > 0
     out[bad] = np.where(ok[:, None], vs / np.where(ok, ns, 1.0)[:, None], 0.0)
-    n[bad] = np.ldexp(ns, e)
+    with np.errstate(over="ignore"):
+        n[bad] = np.ldexp(ns, e)
     return out, n
 
 

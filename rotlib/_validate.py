@@ -68,11 +68,33 @@ def as_array(x: ArrayLike, name: str, tail: tuple[int, ...] = ()) -> F64:
         n = len(tail)
         if arr.ndim < n or arr.shape[arr.ndim - n :] != tail:
             raise ValueError(f"{name} must have shape {_describe(tail)}, got shape {arr.shape}")
-    # One reduction: a finite sum proves every entry finite. A non-finite sum
-    # means a NaN or inf entry, or an overflowing sum; the exact test decides.
-    if not math.isfinite(arr.sum()) and not np.isfinite(arr).all():
+    if arr.size < 4096:
+        finite = bool(np.isfinite(arr).all())
+    else:
+        # One reduction: a finite sum proves every entry finite. A non-finite sum
+        # means a NaN or inf entry, or an overflowing sum; the exact test decides.
+        with np.errstate(over="ignore", invalid="ignore"):
+            finite = math.isfinite(arr.sum()) or bool(np.isfinite(arr).all())
+    if not finite:
         raise ValueError(f"{name} contains non-finite values (NaN or inf)")
     return arr
+
+
+_NORM_LIMIT = 0.5e308  # a 3-vector whose entries are all below this has a finite norm
+
+
+def finite_norms(v: F64, name: str) -> F64:
+    """Raise unless every vector's Euclidean norm is finite in float64 (it can overflow)."""
+    if v.size and np.abs(v).max() > _NORM_LIMIT and not np.isfinite(_numerics.norm(v)).all():
+        raise ValueError(f"{name} has a vector whose length overflows float64 (above 1.8e308)")
+    return v
+
+
+def finite_norm_floats(v: list[float], name: str) -> list[float]:
+    """:func:`finite_norms` for one vector of floats."""
+    if not math.isfinite(math.hypot(*v)):
+        raise ValueError(f"{name} has a vector whose length overflows float64 (above 1.8e308)")
+    return v
 
 
 def as_flag(value: object, name: str) -> bool:
@@ -118,6 +140,11 @@ def rotation_problem(R: F64, atol: float) -> str | None:
     """Describe why ``R`` (float64, (..., 3, 3)) is not a batch of rotations, or None."""
     if R.size == 0:
         return None
+    with np.errstate(over="ignore", invalid="ignore"):
+        return _rotation_problem(R, atol)
+
+
+def _rotation_problem(R: F64, atol: float) -> str | None:
     err = _numerics.orthogonality_error(R)
     bad = ~(err <= atol)
     if bad.any():
@@ -139,7 +166,8 @@ def rotation_problem(R: F64, atol: float) -> str | None:
 
 def is_rotation(R: F64, atol: float) -> NDArray[np.bool_]:
     """The rule itself, per matrix: orthogonality error <= atol and positive determinant."""
-    return (_numerics.orthogonality_error(R) <= atol) & (_numerics.det3(R) > 0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        return (_numerics.orthogonality_error(R) <= atol) & (_numerics.det3(R) > 0)
 
 
 BLOCK_CHECK = 4096
@@ -235,7 +263,8 @@ def as_rng(rng: Any, name: str = "rng") -> np.random.Generator:
         return rng
     if rng is None:
         return np.random.default_rng()
-    if isinstance(rng, (numbers.Integral, np.integer)) and not isinstance(rng, (bool, np.bool_)) and int(rng) >= 0:
+    integral = isinstance(rng, (numbers.Integral, np.integer)) and not isinstance(rng, (bool, np.bool_))
+    if integral and int(rng) >= 0:
         return np.random.default_rng(int(rng))
     raise ValueError(f"{name} must be None, a non-negative int seed or a numpy.random.Generator, got {rng!r}")
 
@@ -265,7 +294,7 @@ def floats(x: object, n: int) -> list[float] | None:
             return None
     else:
         return None
-    if not math.isfinite(math.fsum(vals)) and not all(math.isfinite(v) for v in vals):
+    if not math.isfinite(sum(vals)) and not all(math.isfinite(v) for v in vals):
         return None
     return vals
 

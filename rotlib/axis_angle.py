@@ -128,8 +128,8 @@ def exp(rotvec: ArrayLike) -> F64:
     """
     vf = _validate.floats(rotvec, 3)
     if vf is not None:
-        return _validate.matrix(_aa.exp_one(vf))
-    v = _validate.as_array(rotvec, "rotvec", (3,))
+        return _validate.matrix(_aa.exp_one(_validate.finite_norm_floats(vf, "rotvec")))
+    v = _validate.finite_norms(_validate.as_array(rotvec, "rotvec", (3,)), "rotvec")
     return _batch.dispatch(_aa.exp_one, _aa.exp, [v], [1], (3, 3))
 
 

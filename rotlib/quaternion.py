@@ -55,6 +55,8 @@ __all__ = [
 
 F64 = NDArray[np.float64]
 
+_TINY_INVERTIBLE = 1.0 / np.finfo(np.float64).max  # 1 / |q| is finite above this
+
 
 def _unit(q: ArrayLike, name: str = "q") -> F64:
     return _validate.unit_quaternion(_validate.as_quaternion(q, name), name)
@@ -149,7 +151,8 @@ def inverse(q: ArrayLike) -> F64:
     Raises
     ------
     ValueError
-        If ``q`` contains a zero quaternion.
+        If ``q`` contains a zero quaternion, or one so small (below about
+        5.6e-309) that its inverse overflows float64.
 
     Examples
     --------
@@ -161,6 +164,11 @@ def inverse(q: ArrayLike) -> F64:
     u, n = _numerics_unit(q)
     if not (n > 0).all():
         raise ValueError("q contains a zero quaternion, which has no inverse")
+    if not (n >= _TINY_INVERTIBLE).all():
+        raise ValueError(
+            f"q contains a quaternion of norm {float(n.min()):.3g}: its inverse is larger than "
+            "the largest float64"
+        )
     # Q^-1 = conj(u) / |q|, with u = q / |q| computed scale-safely.
     out = -u
     out[..., 0] = u[..., 0]
@@ -342,8 +350,8 @@ def from_rotvec(rotvec: ArrayLike) -> F64:
     """
     vf = _validate.floats(rotvec, 3)
     if vf is not None:
-        return np.array(_q.from_rotvec_one(vf))
-    v = _validate.as_array(rotvec, "rotvec", (3,))
+        return np.array(_q.from_rotvec_one(_validate.finite_norm_floats(vf, "rotvec")))
+    v = _validate.finite_norms(_validate.as_array(rotvec, "rotvec", (3,)), "rotvec")
     return _batch.dispatch(_q.from_rotvec_one, _q.from_rotvec, [v], [1], (4,))
 
 

@@ -57,7 +57,8 @@ def hat(v: F64) -> F64:
 
 def _half_difference(a: F64, b: F64) -> F64:
     """(a - b) / 2 without overflow near the float limit, exact for subnormals."""
-    d = np.asarray(0.5 * (a - b))
+    with np.errstate(over="ignore"):
+        d = np.asarray(0.5 * (a - b))
     bad = ~np.isfinite(d)
     if bad.any():
         d[bad] = (0.5 * a - 0.5 * b)[bad]
