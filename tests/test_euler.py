@@ -272,3 +272,42 @@ def test_rates_matrix_singular_at_lock():
     assert abs(np.linalg.det(eu.rates_matrix([0.3, PI / 2, 0.2], "ZYX"))) <= 1e-15
     assert abs(np.linalg.det(eu.rates_matrix([0.3, 0.0, 0.2], "ZYZ"))) <= 1e-15
     assert abs(np.linalg.det(eu.rates_matrix([0.3, 0.5, 0.2], "ZYX"))) > 0.5
+
+
+# --- euler.to_quaternion / euler.from_quaternion (rotlib 0.2) --------------------------
+
+@given(data=st.data(), seq=st.sampled_from(ALL_SEQUENCES))
+def test_quaternion_round_trip_property(data, seq):
+    a = data.draw(euler_angles(seq))
+    q = rl.euler.to_quaternion(a, seq)
+    assert abs(np.linalg.norm(q) - 1.0) <= 4e-16
+    assert np.max(np.abs(rl.quaternion.to_matrix(q) - rl.euler.to_matrix(a, seq))) <= 2e-15
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", rl.GimbalLockWarning)
+        back = rl.euler.from_quaternion(q, seq)
+    assert np.max(np.abs(rl.euler.to_matrix(back, seq) - rl.euler.to_matrix(a, seq))) <= 4e-15
+
+
+def test_from_quaternion_warns_at_gimbal_lock_and_zeroes_the_third_angle():
+    q = rl.euler.to_quaternion([0.3, np.pi / 2, -0.2], "ZYX")
+    with pytest.warns(rl.GimbalLockWarning, match="quaternions"):
+        a = rl.euler.from_quaternion(q, "ZYX")
+    assert a[2] == 0.0
+    np.testing.assert_allclose(rl.euler.to_matrix(a, "ZYX"), rl.quaternion.to_matrix(q), atol=1e-15)
+
+
+def test_from_quaternion_errors():
+    with pytest.raises(ValueError, match="^q contains a zero quaternion"):
+        rl.euler.from_quaternion([0, 0, 0, 0], "ZYX")
+    with pytest.raises(ValueError, match="^seq must be one of"):
+        rl.euler.from_quaternion([1, 0, 0, 0], "Zyx")
+    with pytest.raises(ValueError, match=r"^q must have shape \(\.\.\., 4\)"):
+        rl.euler.from_quaternion([1, 0, 0], "ZYX")
+    with pytest.raises(ValueError, match="^degrees must be True or False"):
+        rl.euler.to_quaternion([1, 0, 0], "ZYX", degrees="yes")
+
+
+def test_to_quaternion_degrees_and_exact_quarter_turns():
+    np.testing.assert_array_equal(rl.euler.to_quaternion([180, 0, 0], "zyx", degrees=True), [0, 0, 0, 1])
+    np.testing.assert_allclose(rl.euler.to_quaternion([10, 20, 30], "XYZ", degrees=True),
+                               rl.euler.to_quaternion(np.radians([10, 20, 30]), "XYZ"), atol=1e-16)

@@ -148,3 +148,33 @@ def test_slerp(quats):
 def test_random_is_rotation_per_scipy():
     R = rl.so3.random(100, rng=3)
     np.testing.assert_allclose(Rotation.from_matrix(R).as_matrix(), R, atol=EPS_TOL)
+
+
+@pytest.mark.parametrize("seq", ALL_SEQUENCES)
+def test_euler_to_quaternion(seq):
+    rng = np.random.default_rng(sum(map(ord, seq)) + 1)
+    a = rng.uniform(-PI, PI, size=(N, 3))
+    a[:10, 1] = 0.0 if is_proper(seq) else PI / 2
+    ref = from_scipy(Rotation.from_euler(seq, a).as_quat())
+    got = rl.euler.to_quaternion(a, seq)
+    assert np.max(quat_dist_up_to_sign(got, ref)) <= EPS_TOL
+    assert max_abs(rl.quaternion.to_matrix(got), rl.euler.to_matrix(a, seq)) <= EPS_TOL
+    one = rl.euler.to_quaternion(a[3].tolist(), seq)
+    assert np.max(quat_dist_up_to_sign(one, ref[3])) <= EPS_TOL
+
+
+@pytest.mark.parametrize("seq", ALL_SEQUENCES)
+def test_euler_from_quaternion(seq, quats, mats):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        got = rl.euler.from_quaternion(quats, seq)
+        ref = Rotation.from_quat(to_scipy(quats)).as_euler(seq)
+        via_matrix = rl.euler.from_matrix(mats, seq)
+        negated = rl.euler.from_quaternion(-3.0 * quats, seq)  # sign and scale invariant
+    assert max_abs(rl.euler.to_matrix(got, seq), mats) <= EPS_TOL
+    assert max_abs(got, negated) == 0.0 or max_abs(rl.euler.to_matrix(negated, seq), mats) <= EPS_TOL
+    mid = ref[:, 1]
+    margin = np.abs(np.sin(mid)) if is_proper(seq) else np.abs(np.cos(mid))
+    good = margin > 1e-2
+    assert np.all(angle_diff(got[good], ref[good]).max(axis=-1) <= EPS_TOL / margin[good])
+    assert np.all(angle_diff(got[good], via_matrix[good]).max(axis=-1) <= EPS_TOL / margin[good])
