@@ -348,6 +348,23 @@ def run_euler(table, rng):
                        for x, r in zip(a, R_ref, strict=True)],
                       [rot_angle_between(mp_qmat(mp_euler_quat(x, seq)), r)
                        for x, r in zip(b, R_ref, strict=True)], labels, "rot-angle")
+            # angles -> quaternion, and quaternion -> angles (input: the rounded exact
+            # quaternion; reference: its own exact rotation)
+            a = rl.euler.to_quaternion(A, seq)
+            b = Rotation.from_euler(seq, A).as_quat(scalar_first=True)
+            table.add(f"euler.to_quaternion {seq}", set_name, E(quat_err, a, q_ref),
+                      E(quat_err, b, q_ref), labels, "quat")
+            q_in = np.array([[float(c) for c in q] for q in q_ref])
+            q_in_ref = [mp_quat_to_mat(q) for q in q_in]
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                a = rl.euler.from_quaternion(q_in, seq)
+                b = _sp_quat(q_in).as_euler(seq)
+            table.add(f"euler.from_quaternion {seq}", set_name,
+                      [rot_angle_between(mp_qmat(mp_euler_quat(x, seq)), r)
+                       for x, r in zip(a, q_in_ref, strict=True)],
+                      [rot_angle_between(mp_qmat(mp_euler_quat(x, seq)), r)
+                       for x, r in zip(b, q_in_ref, strict=True)], labels, "rot-angle")
 
 
 def mp_slerp(q0, q1, t):

@@ -1,20 +1,20 @@
-"""Speed of rotlib against SciPy's ``Rotation`` on the same data, in the same run.
+"""Speed and memory of rotlib against SciPy's ``Rotation``, same data, same run (``make bench``).
 
-Run ``make bench`` (or ``python benchmarks/bench_rotlib.py``). For every
-operation the two libraries get the same float64 input; SciPy's own
-conversions into and out of ``Rotation`` are inside its timed region (it
-reads and returns scalar-first quaternions through ``scalar_first=True``),
-so each row compares "array in, array out" for both.
+Sizes: a true single rotation (Python lists in, each library's natural call for
+one rotation), a batch of one (arrays of shape (1, ...)), and batches of
+N = 100, 10**4 and 10**6. rotlib and SciPy are timed alternately (rl, sp, rl,
+sp, ...) and the minimum over the repeats is kept, so that load from other
+processes on a shared machine hits both alike; the ratio rotlib / SciPy is the
+number to read (< 1: rotlib faster). SciPy's conversions into and out of
+``Rotation`` are inside its timed region (scalar-first quaternions through
+``scalar_first=True``), so each row compares "array in, array out".
 
-Two sizes:
+Memory: peak bytes allocated during one call (``tracemalloc``, which NumPy
+reports its buffers to) over the bytes of the call's output, at N = 10**5.
 
-- N = 1: per-call overhead (median over repeats of a timeit loop);
-- N = 10**6: throughput (median of single calls), with the memory-bandwidth
-  floor: the bytes the operation must read and write at the copy bandwidth
-  measured in this run with a large ``np.copyto``.
-
-rotlib and SciPy are timed alternately (rl, sp, rl, sp, ...), so a noisy
-neighbour slows both, and the ratio rotlib/SciPy is the number to read.
+Targets (issue 12): ratio <= 0.5 on a true single, <= 1.0 at every other size,
+peak memory <= 1.3 x the output. The table is printed as Markdown and saved
+to ``_build/bench.md``.
 """
 
 from __future__ import annotations
@@ -22,12 +22,13 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import statistics
 import sys
 import time
+import tracemalloc
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import scipy
@@ -94,7 +95,7 @@ def machine_description() -> str:
 # ---------------------------------------------------------------------------
 
 
-def _calibrate(fn: Callable[[], object], target: float) -> int:
+def _loops(fn: Callable[[], object], target: float) -> int:
     """Loop count so that one repeat of ``fn`` takes about ``target`` seconds."""
     number = 1
     while True:
@@ -102,80 +103,41 @@ def _calibrate(fn: Callable[[], object], target: float) -> int:
         for _ in range(number):
             fn()
         dt = time.perf_counter() - t0
-        if dt >= target / 4 or number >= 1 << 22:
+        if dt >= target / 4 or number >= 1 << 20:
             return max(1, int(number * target / max(dt, 1e-9)))
         number *= 4
 
 
-def time_pair(
-    fns: list[Callable[[], object]], repeats: int, target: float = 0.05
-) -> tuple[list[float], list[float]]:
-    """Median wall and CPU seconds per call of each function, timed alternately.
-
-    The repeats are interleaved (f0, f1, f0, f1, ...) so that load from other
-    processes hits all functions alike. The CPU time (``time.process_time``)
-    is a second opinion that waiting for a busy core does not inflate; both
-    libraries run single-threaded here, so on an idle machine the two agree.
-    """
-    for fn in fns:  # warm up (imports, caches, first-touch of the output pages)
+def time_pair(fns: list[Callable[[], object]], repeats: int, target: float) -> list[float]:
+    """Minimum seconds per call of each function, the repeats interleaved (f0, f1, f0, f1, ...)."""
+    for fn in fns:  # warm up (imports, caches, first touch of the output pages)
         fn()
-    numbers = [_calibrate(fn, target) for fn in fns]
-    wall: list[list[float]] = [[] for _ in fns]
-    cpu: list[list[float]] = [[] for _ in fns]
+    numbers = [_loops(fn, target) for fn in fns]
+    best = [float("inf")] * len(fns)
     for _ in range(repeats):
-        for fn, number, w, c in zip(fns, numbers, wall, cpu, strict=True):
-            t0, c0 = time.perf_counter(), time.process_time()
+        for i, (fn, number) in enumerate(zip(fns, numbers, strict=True)):
+            t0 = time.perf_counter()
             for _ in range(number):
                 fn()
-            w.append((time.perf_counter() - t0) / number)
-            c.append((time.process_time() - c0) / number)
-    return [statistics.median(s) for s in wall], [statistics.median(s) for s in cpu]
+            best[i] = min(best[i], (time.perf_counter() - t0) / number)
+    return best
 
 
-def copy_bandwidth(nbytes: int = 400 * 2**20, repeats: int = 7) -> tuple[float, float]:
-    """(pre-faulted, allocating) copy bandwidth in bytes/s, counting read + write.
-
-    ``np.copyto`` into an existing array measures the streaming bandwidth;
-    ``np.copy`` into a fresh array also pays the page faults of new memory,
-    which every function that returns a new large array pays too.
-    """
-    src = np.ones(nbytes // 8)
-    dst = np.empty_like(src)
-    np.copyto(dst, src)
-    t_to, t_new = [], []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        np.copyto(dst, src)
-        t_to.append(time.perf_counter() - t0)
-        t0 = time.perf_counter()
-        tmp = np.copy(src)
-        t_new.append(time.perf_counter() - t0)
-        del tmp
-    return 2 * src.nbytes / statistics.median(t_to), 2 * src.nbytes / statistics.median(t_new)
+def peak_ratio(fn: Callable[[], object]) -> float:
+    """Peak bytes allocated by one call over the bytes of its output."""
+    fn()
+    tracemalloc.start()
+    tracemalloc.reset_peak()
+    out = fn()
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    outs = out if isinstance(out, tuple) else (out,)
+    return peak / sum(np.asarray(o).nbytes for o in outs)
 
 
 # ---------------------------------------------------------------------------
 # The cases
 # ---------------------------------------------------------------------------
-
-
-@dataclass
-class Case:
-    name: str
-    rl_fn: Callable[[dict], object]
-    sp_fn: Callable[[dict], object]
-    bytes_per_item: int  # float64 bytes read + written per rotation (minimum traffic)
-    check: Callable[[object, object], None] | None = None
-
-
-def _close(a, b, atol=1e-12):
-    np.testing.assert_allclose(np.asarray(a), np.asarray(b), atol=atol, rtol=0)
-
-
-def _close_sign(a, b, atol=1e-12):
-    a, b = np.asarray(a), np.asarray(b)
-    s = np.sign(np.sum(a * b, axis=-1, keepdims=True))
-    _close(a, s * b, atol)
 
 
 def make_data(n: int, rng: np.random.Generator) -> dict:
@@ -185,160 +147,177 @@ def make_data(n: int, rng: np.random.Generator) -> dict:
     p = rng.standard_normal((n, 4))
     p /= np.linalg.norm(p, axis=1, keepdims=True)
     R = rl.quaternion.to_matrix(q)
-    angles = rl.euler.from_matrix(R, "ZYX")
+    R2 = rl.quaternion.to_matrix(p)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        angles = rl.euler.from_matrix(R, "ZYX")
     rotvec = rl.quaternion.to_rotvec(q)
-    v = rng.standard_normal((n, 3))
-    keys = rng.standard_normal((n + 1, 4))
-    keys /= np.linalg.norm(keys, axis=1, keepdims=True)
-    # t such that SciPy's i + t[i] - i recovers t[i] exactly: the same data for both.
-    t = (np.arange(n) + rng.random(n)) - np.arange(n)
-    d = {
-        "q": q, "p": p, "R": R, "angles": angles, "rotvec": rotvec, "v": v,
-        # N independent SLERP pairs (keys[i], keys[i+1]) at t[i]: SciPy's Slerp
-        # over the keyframes keys at times 0..N, evaluated at i + t[i].
-        "q0": keys[:-1], "q1": keys[1:], "t": t, "keys": keys,
-        "times": np.arange(n + 1.0), "t_eval": np.arange(n) + t,
-        # One pair, N parameters (sampling a path).
-        "a0": keys[0], "a1": keys[1],
+    axis, angle = rl.quaternion.to_axis_angle(q)
+    return {
+        "q": q, "p": p, "R": R, "R2": R2, "angles": angles, "rotvec": rotvec,
+        "axis": axis, "angle": angle, "v": rng.standard_normal((n, 3)), "t": rng.random(n),
     }
-    return d
 
 
-def _sp_slerp_pairs(d):
-    s = Slerp(d["times"], Rotation.from_quat(d["keys"], scalar_first=True))
-    return s(d["t_eval"]).as_quat(scalar_first=True)
+def _single(d: dict) -> dict:
+    """Row 0 as Python lists and floats: a true single rotation."""
+    return {k: (v[0].tolist() if v.ndim > 1 else float(v[0])) for k, v in d.items()}
 
 
-def _sp_slerp_path(d):
-    s = Slerp([0.0, 1.0], Rotation.from_quat([d["a0"], d["a1"]], scalar_first=True))
-    return s(d["t"]).as_quat(scalar_first=True)
+def _batch1(d: dict) -> dict:
+    return {k: v[:1] for k, v in d.items()}
+
+
+def _sp_q(q):
+    return Rotation.from_quat(q, scalar_first=True)
+
+
+def _sp_slerp(d):
+    """SciPy's Slerp of each pair (q[i], p[i]) at t[i]; one Slerp per pair is its natural call
+    for one rotation, and for a batch the keyframes q0, p0, q1, p1, ... at times 0, 1, 2, ..."""
+    q, p, t = d["q"], d["p"], d["t"]
+    if isinstance(t, float):
+        return Slerp([0.0, 1.0], _sp_q([q, p]))(t).as_quat(scalar_first=True)
+    n = len(t)
+    keys = np.empty((2 * n, 4))
+    keys[0::2], keys[1::2] = q, p
+    return Slerp(np.arange(2.0 * n), _sp_q(keys))(2.0 * np.arange(n) + t).as_quat(scalar_first=True)
+
+
+@dataclass
+class Case:
+    name: str
+    rl_fn: Callable[[dict], object]
+    sp_fn: Callable[[dict], object]
 
 
 CASES = [
-    Case("quat -> matrix",
-         lambda d: rl.quaternion.to_matrix(d["q"]),
-         lambda d: Rotation.from_quat(d["q"], scalar_first=True).as_matrix(),
-         32 + 72, _close),
-    Case("matrix -> quat",
-         lambda d: rl.quaternion.from_matrix(d["R"]),
-         lambda d: Rotation.from_matrix(d["R"]).as_quat(canonical=True, scalar_first=True),
-         72 + 32, _close_sign),
-    Case("Euler ZYX -> matrix",
-         lambda d: rl.euler.to_matrix(d["angles"], "ZYX"),
-         lambda d: Rotation.from_euler("ZYX", d["angles"]).as_matrix(),
-         24 + 72, _close),
-    Case("matrix -> Euler ZYX",
-         lambda d: rl.euler.from_matrix(d["R"], "ZYX"),
-         lambda d: Rotation.from_matrix(d["R"]).as_euler("ZYX"),
-         72 + 24, _close),
-    Case("axis-angle exp",
-         lambda d: rl.axis_angle.exp(d["rotvec"]),
-         lambda d: Rotation.from_rotvec(d["rotvec"]).as_matrix(),
-         24 + 72, _close),
-    Case("axis-angle log",
-         lambda d: rl.axis_angle.log(d["R"]),
-         lambda d: Rotation.from_matrix(d["R"]).as_rotvec(),
-         72 + 24, None),  # at angle ~pi the two may pick opposite signs
-    Case("quat multiply",
-         lambda d: rl.quaternion.multiply(d["p"], d["q"]),
-         lambda d: (Rotation.from_quat(d["p"], scalar_first=True)
-                    * Rotation.from_quat(d["q"], scalar_first=True)).as_quat(scalar_first=True),
-         32 + 32 + 32, _close_sign),
-    Case("rotate vectors",
-         lambda d: rl.quaternion.rotate(d["q"], d["v"]),
-         lambda d: Rotation.from_quat(d["q"], scalar_first=True).apply(d["v"]),
-         32 + 24 + 24, _close),
-    Case("SLERP, N pairs",
-         lambda d: rl.interpolate.slerp(d["q0"], d["q1"], d["t"]),
-         _sp_slerp_pairs,
-         32 + 32 + 8 + 32, _close_sign),
-    Case("SLERP, 1 pair, N t",
-         lambda d: rl.interpolate.slerp(d["a0"], d["a1"], d["t"]),
-         _sp_slerp_path,
-         8 + 32, _close_sign),
+    Case("quaternion -> matrix", lambda d: rl.quaternion.to_matrix(d["q"]),
+         lambda d: _sp_q(d["q"]).as_matrix()),
+    Case("matrix -> quaternion", lambda d: rl.quaternion.from_matrix(d["R"]),
+         lambda d: Rotation.from_matrix(d["R"]).as_quat(canonical=True, scalar_first=True)),
+    Case("Euler ZYX -> matrix", lambda d: rl.euler.to_matrix(d["angles"], "ZYX"),
+         lambda d: Rotation.from_euler("ZYX", d["angles"]).as_matrix()),
+    Case("matrix -> Euler ZYX", lambda d: rl.euler.from_matrix(d["R"], "ZYX"),
+         lambda d: Rotation.from_matrix(d["R"]).as_euler("ZYX")),
+    Case("Euler ZYX -> quaternion", lambda d: rl.euler.to_quaternion(d["angles"], "ZYX"),
+         lambda d: Rotation.from_euler("ZYX", d["angles"]).as_quat(scalar_first=True)),
+    Case("quaternion -> Euler ZYX", lambda d: rl.euler.from_quaternion(d["q"], "ZYX"),
+         lambda d: _sp_q(d["q"]).as_euler("ZYX")),
+    Case("exp (rotvec -> matrix)", lambda d: rl.axis_angle.exp(d["rotvec"]),
+         lambda d: Rotation.from_rotvec(d["rotvec"]).as_matrix()),
+    Case("log (matrix -> rotvec)", lambda d: rl.axis_angle.log(d["R"]),
+         lambda d: Rotation.from_matrix(d["R"]).as_rotvec()),
+    Case("axis, angle -> matrix", lambda d: rl.axis_angle.to_matrix(d["axis"], d["angle"]),
+         lambda d: Rotation.from_rotvec(np.multiply(d["axis"], np.asarray(d["angle"])[..., None]))
+         .as_matrix()),
+    Case("matrix -> axis, angle", lambda d: rl.axis_angle.from_matrix(d["R"]),
+         lambda d: _sp_axis_angle(Rotation.from_matrix(d["R"]))),
+    Case("quaternion -> rotvec", lambda d: rl.quaternion.to_rotvec(d["q"]),
+         lambda d: _sp_q(d["q"]).as_rotvec()),
+    Case("rotvec -> quaternion", lambda d: rl.quaternion.from_rotvec(d["rotvec"]),
+         lambda d: Rotation.from_rotvec(d["rotvec"]).as_quat(scalar_first=True)),
+    Case("quaternion multiply", lambda d: rl.quaternion.multiply(d["p"], d["q"]),
+         lambda d: (_sp_q(d["p"]) * _sp_q(d["q"])).as_quat(scalar_first=True)),
+    Case("rotate vectors", lambda d: rl.quaternion.rotate(d["q"], d["v"]),
+         lambda d: _sp_q(d["q"]).apply(d["v"])),
+    Case("quaternion angle_between", lambda d: rl.quaternion.angle_between(d["p"], d["q"]),
+         lambda d: (_sp_q(d["p"]).inv() * _sp_q(d["q"])).magnitude()),
+    Case("matrix angle_between", lambda d: rl.so3.angle_between(d["R"], d["R2"]),
+         lambda d: (Rotation.from_matrix(d["R"]).inv() * Rotation.from_matrix(d["R2"])).magnitude()),
+    Case("slerp", lambda d: rl.interpolate.slerp(d["q"], d["p"], d["t"]), _sp_slerp),
 ]
 
 
-def _squeeze1(d: dict) -> dict:
-    """N = 1 as a single rotation (no batch axis), the usual per-call case."""
-    out = dict(d)
-    for key in ("q", "p", "R", "angles", "rotvec", "v"):
-        out[key] = d[key][0]
-    out["t"] = float(d["t"][0])
-    out["t_eval"] = float(d["t_eval"][0])
-    return out
+def _sp_axis_angle(r):
+    v = r.as_rotvec()
+    a = np.linalg.norm(v, axis=-1)
+    return v / np.where(a > 0, a, 1.0)[..., None], a
 
 
-def _fmt_time(s: float) -> str:
-    if s < 1e-3:
-        return f"{s * 1e6:8.2f} us"
-    return f"{s * 1e3:8.2f} ms"
+SIZES = [("single", 1), ("batch of 1", 1), ("N = 100", 100), ("N = 1e4", 10**4), ("N = 1e6", 10**6)]
+MEMORY_N = 10**5
 
 
-def run(sizes=(1, 10**6), repeats: int = 7, seed: int = 0, only: str | None = None) -> None:
+def _goal(label: str) -> float:
+    return 0.5 if label == "single" else 1.0
+
+
+def run(repeats: int, only: str | None, sizes: list[str], out: Path | None) -> int:
     print(machine_description())
-    bw, bw_new = copy_bandwidth()
-    print(
-        f"copy bandwidth: {bw / 1e9:.2f} GB/s (np.copyto, read + write, 400 MiB); "
-        f"{bw_new / 1e9:.2f} GB/s into freshly allocated memory (np.copy)"
-    )
-    print(f"median of {repeats} interleaved repeats; ratio = rotlib / SciPy (< 1: rotlib faster)")
-    rng = np.random.default_rng(seed)
+    print(f"min of {repeats} interleaved repeats; ratio = rotlib / SciPy (< 1: rotlib faster)\n")
+    rng = np.random.default_rng(0)
     warnings.simplefilter("ignore", rl.GimbalLockWarning)
-    warnings.simplefilter("ignore", UserWarning)
-    rows = []
-    for n in sizes:
-        data = make_data(n, rng)
-        if n == 1:
-            data = _squeeze1(data)
-        for case in CASES:
-            if only and only.lower() not in case.name.lower():
-                continue
-            a, b = case.rl_fn(data), case.sp_fn(data)
-            if case.check is not None:
-                case.check(np.reshape(a, np.shape(b)), b)
-            target = 0.05 if n < 1000 else 0.0
-            (t_rl, t_sp), (c_rl, c_sp) = time_pair(
-                [lambda c=case, d=data: c.rl_fn(d), lambda c=case, d=data: c.sp_fn(d)], repeats, target
-            )
-            floor = case.bytes_per_item * n / bw
-            rows.append((case.name, n, t_rl, t_sp, c_rl / c_sp if c_sp > 0 else float("nan"), floor,
-                         case.bytes_per_item * n / bw_new))
-    header = (
-        f"{'operation':<22} {'N':>7} {'rotlib':>11} {'SciPy':>11} {'rl/SciPy':>9}"
-        f" {'(CPU)':>6} {'bw floor':>11} {'rl/floor':>9} {'floor new':>11}"
-    )
-    print()
-    print(header)
-    print("-" * len(header))
-    for name, n, t_rl, t_sp, cpu_ratio, floor, floor_new in rows:
-        if n >= 1000:
-            fl = f"{_fmt_time(floor)} {t_rl / floor:8.1f}x {_fmt_time(floor_new)}"
+    cases = [c for c in CASES if not only or only.lower() in c.name.lower()]
+    data = {n: make_data(n, rng) for n in sorted({n for _, n in SIZES})}
+    ratios: dict[tuple[str, str], float] = {}
+    times: dict[tuple[str, str], float] = {}
+    for label, n in SIZES:
+        if label not in sizes:
+            continue
+        if label in ("single", "batch of 1"):
+            d = _single(data[1]) if label == "single" else _batch1(data[1])
         else:
-            fl = ""
-        mark = " " if t_rl / t_sp <= (0.5 if n == 1 else 1.0) else "*"
-        print(
-            f"{name:<22} {n:>7} {_fmt_time(t_rl)} {_fmt_time(t_sp)} {t_rl / t_sp:8.2f}{mark}"
-            f" {cpu_ratio:6.2f} {fl}"
-        )
-    print("\n* = misses the goal (ratio <= 0.5 at N = 1, <= 1.0 at N = 10**6)")
-    print(
-        "rl/SciPy = ratio of median wall times; (CPU) = the same ratio of median CPU times.\n"
-        "bw floor = (float64 bytes the operation must read + write) / copy bandwidth "
-        "(np.copyto); rl/floor = rotlib time / floor;\n"
-        "floor new = the same bytes at the bandwidth of copying into freshly allocated "
-        "memory (page faults included), which every new output array pays."
-    )
+            d = data[n]
+        target = 0.02 if n <= 100 else (0.05 if n <= 10**4 else 0.0)
+        for case in cases:
+            t_rl, t_sp = time_pair([lambda c=case, d=d: c.rl_fn(d), lambda c=case, d=d: c.sp_fn(d)],
+                                   repeats if n < 10**6 else max(3, repeats // 2), target)
+            ratios[case.name, label] = t_rl / t_sp
+            times[case.name, label] = t_rl
+        print(f"  measured {label}", file=sys.stderr)
+    mem = {}
+    if "memory" in sizes:
+        dm = make_data(MEMORY_N, rng)
+        for case in cases:
+            mem[case.name] = (peak_ratio(lambda c=case: c.rl_fn(dm)), peak_ratio(lambda c=case: c.sp_fn(dm)))
+    labels = [lab for lab, _ in SIZES if lab in sizes]
+    lines = ["| operation | " + " | ".join(labels) + (" | memory rotlib (SciPy), N = 1e5 |" if mem else " |"),
+             "|---|" + "---:|" * (len(labels) + (1 if mem else 0))]
+    misses = 0
+    for case in cases:
+        cells = []
+        for lab in labels:
+            r = ratios[case.name, lab]
+            miss = r > _goal(lab)
+            misses += miss
+            cells.append(f"{r:.2f}{' **!**' if miss else ''}")
+        if mem:
+            m_rl, m_sp = mem[case.name]
+            misses += m_rl > 1.3
+            cells.append(f"{m_rl:.2f}x{' **!**' if m_rl > 1.3 else ''} ({m_sp:.2f}x)")
+        lines.append(f"| {case.name} | " + " | ".join(cells) + " |")
+    lines += ["", "rotlib time per call:", "",
+              "| operation | " + " | ".join(labels) + " |", "|---|" + "---:|" * len(labels)]
+    for case in cases:
+        lines.append(f"| {case.name} | " + " | ".join(_fmt(times[case.name, lab]) for lab in labels) + " |")
+    lines += ["", f"Ratios are rotlib / SciPy time (min of {repeats} interleaved repeats). Goals: <= 0.5 "
+              "for a single rotation, <= 1.0 at every other size, peak memory <= 1.3x the output "
+              f"(**!** marks a miss: {misses} here)."]
+    table = "\n".join(lines)
+    print(table)
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(machine_description() + "\n\n" + table + "\n")
+        print(f"\n(saved to {out})")
+    return 0
+
+
+def _fmt(s: float) -> str:
+    if s < 1e-3:
+        return f"{s * 1e6:.2f} us"
+    return f"{s * 1e3:.2f} ms"
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=7)
-    ap.add_argument("--sizes", type=int, nargs="+", default=[1, 10**6])
     ap.add_argument("--only", help="run only the operations whose name contains this")
+    ap.add_argument("--sizes", nargs="+", default=[lab for lab, _ in SIZES] + ["memory"],
+                    help="any of: single, 'batch of 1', 'N = 100', 'N = 1e4', 'N = 1e6', memory")
+    ap.add_argument("--out", type=Path, default=Path("_build/bench.md"))
     args = ap.parse_args(argv)
-    run(tuple(args.sizes), args.repeats, only=args.only)
-    return 0
+    return run(args.repeats, args.only, args.sizes, args.out)
 
 
 if __name__ == "__main__":
