@@ -65,6 +65,7 @@ def blockwise(
     batch: tuple[int, ...],
     out_tails: tuple[int, ...] | list[tuple[int, ...]],
     block: int | None = None,
+    out_dtypes: list[type] | None = None,
 ) -> Any:
     """Apply an array kernel to a large batch block by block, so temporaries stay in cache.
 
@@ -81,7 +82,10 @@ def blockwise(
     ]
     multi = isinstance(out_tails, list)
     tails_out = out_tails if isinstance(out_tails, list) else [out_tails]
-    outs = [np.empty((n,) + tail) for tail in tails_out]
+    types = out_dtypes or [np.float64] * len(tails_out)
+    outs: list[NDArray[Any]] = [
+        np.empty((n,) + tail, dtype=dt) for tail, dt in zip(tails_out, types, strict=True)
+    ]
     for s in range(0, n, size):
         o = tuple(x[s : s + size] for x in outs)
         kernel(*(f[s : s + size] for f in flat), out=o if multi else o[0])
@@ -114,6 +118,7 @@ def _dispatch(
     tails: Sequence[int],
     out_tails: tuple[int, ...] | list[tuple[int, ...]],
     batch: tuple[int, ...] | None = None,
+    out_dtypes: list[type] | None = None,
 ) -> Any:
     if batch is None:
         batch = np.broadcast_shapes(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
@@ -122,7 +127,7 @@ def _dispatch(
         return small(one, arrays, tails, batch, out_tails)
     if n <= BLOCK:
         return many(*arrays)
-    return blockwise(many, arrays, tails, batch, out_tails)
+    return blockwise(many, arrays, tails, batch, out_tails, out_dtypes=out_dtypes)
 
 
 def dispatch_pair(
@@ -132,6 +137,7 @@ def dispatch_pair(
     tails: Sequence[int],
     out_tails: list[tuple[int, ...]],
     batch: tuple[int, ...] | None = None,
+    out_dtypes: list[type] | None = None,
 ) -> tuple[F64, F64]:
-    """:func:`dispatch` for kernels with two outputs."""
-    return cast("tuple[F64, F64]", _dispatch(one, many, arrays, tails, out_tails, batch))
+    """:func:`dispatch` for kernels with two outputs (of the given dtypes, float64 by default)."""
+    return cast("tuple[F64, F64]", _dispatch(one, many, arrays, tails, out_tails, batch, out_dtypes))

@@ -226,6 +226,19 @@ def unit_quaternion(arr: F64, name: str = "q") -> F64:
     return u
 
 
+def nonzero_quaternion(q: ArrayLike, name: str = "q") -> F64:
+    """Validate quaternions (..., 4) of any scale, none of them zero; no copy is made.
+
+    The kernels normalize block by block (so no full-size normalized copy is built).
+    """
+    arr = as_array(q, name, (4,))
+    if arr.size:
+        n2 = np.einsum("...i,...i->...", arr, arr)
+        if not (n2 > 0).all() and not arr.any(axis=-1).all():  # n2 == 0 for subnormal q too
+            raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
+    return arr
+
+
 def unit_quaternion_floats(q: list[float], name: str = "q") -> list[float]:
     """:func:`unit_quaternion` for four Python floats."""
     u = _numerics.unit_floats(q)
@@ -361,18 +374,26 @@ def matrix(vals: list[float]) -> F64:
     return np.array(vals, dtype=np.float64).reshape(3, 3)
 
 
-def unit_axis(axis: ArrayLike, angle: ArrayLike) -> tuple[F64, F64]:
-    """Validate (axis, angle); return unit axes (any scale) and float64 angles.
+def axis_angle(axis: ArrayLike, angle: ArrayLike) -> tuple[F64, F64, tuple[int, ...]]:
+    """Validate (axis, angle): axes of any scale, float64 angles and their common batch shape.
 
-    A zero axis is accepted only with a zero angle (the identity); it becomes (1, 0, 0).
+    A zero axis is accepted only with a zero angle (the identity). No copy is
+    made: the kernels normalize the axes block by block.
     """
     k = as_array(axis, "axis", (3,))
     theta = as_array(angle, "angle")
     batch = broadcast_batch(("axis", k, 1), ("angle", theta, 0))
-    u, n = _numerics.unit_rows(k)
-    zero = n == 0
-    if zero.any():
-        if (np.broadcast_to(zero, batch) & (theta != 0)).any():
-            raise ValueError("axis is a zero vector while angle is non-zero: no rotation axis")
-        u = np.where(zero[..., None], [1.0, 0.0, 0.0], u)
-    return u, theta
+    if k.size:
+        n2 = np.einsum("...i,...i->...", k, k)
+        if not (n2 > 0).all():
+            zero = ~k.any(axis=-1)  # exact zeros (n2 also underflows for subnormal axes)
+            if (np.broadcast_to(zero, batch) & (theta != 0)).any():
+                raise ValueError("axis is a zero vector while angle is non-zero: no rotation axis")
+    return k, theta, batch
+
+
+def axis_angle_floats(k: list[float], theta: float) -> list[float]:
+    """:func:`axis_angle` for one axis and angle."""
+    if theta != 0.0 and not any(k):
+        raise ValueError("axis is a zero vector while angle is non-zero: no rotation axis")
+    return k

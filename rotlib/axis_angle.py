@@ -33,6 +33,8 @@ K. M. Lynch and F. C. Park, *Modern Robotics*, 2017, section 3.2.3.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -84,8 +86,11 @@ def to_matrix(axis: ArrayLike, angle: ArrayLike) -> F64:
            [ 1.,  0., -0.],
            [-0.,  1.,  0.]])
     """
-    k, theta = _validate.unit_axis(axis, angle)
-    batch = _validate.broadcast_batch(("axis", k, 1), ("angle", theta, 0))
+    kf = _validate.floats(axis, 3)
+    if kf is not None and isinstance(angle, (float, int)) and math.isfinite(angle):
+        theta = float(angle)
+        return _validate.matrix(_aa.to_matrix_one(_validate.axis_angle_floats(kf, theta), theta))
+    k, theta, batch = _validate.axis_angle(axis, angle)
     return _batch.dispatch(_aa.to_matrix_one, _aa.to_matrix, [k, theta], [1, 0], (3, 3), batch)
 
 

@@ -67,6 +67,7 @@ SEQUENCES: tuple[str, ...] = (
 """The 24 accepted sequences, 12 intrinsic (uppercase) then 12 extrinsic (lowercase)."""
 
 _AXIS = {"x": 0, "y": 1, "z": 2}
+_LOCK_TYPES: list[type] = [np.float64, bool]  # outputs of the blockwise path: angles, locked
 
 def _parse(seq: object) -> tuple[tuple[int, int, int], bool]:
     """Return the axis indices (in the order written) and whether intrinsic."""
@@ -259,8 +260,7 @@ def from_matrix(R: ArrayLike, seq: str, degrees: bool = False) -> F64:
         Ra = _validate.as_rotation_matrix(R, "R")
         kernels = (partial(_e.from_matrix_one, axes=axes, intrinsic=intrinsic),
                    partial(_e.from_matrix, axes=axes, intrinsic=intrinsic))
-        angles, lock = _batch.dispatch_pair(*kernels, [Ra], [2], [(3,), ()])
-        locked = lock != 0
+        angles, locked = _batch.dispatch_pair(*kernels, [Ra], [2], [(3,), ()], out_dtypes=_LOCK_TYPES)
     _warn_locked(locked, seq, "matrices")
     return np.rad2deg(angles) if deg else angles
 
@@ -323,11 +323,10 @@ def from_quaternion(q: ArrayLike, seq: str, degrees: bool = False) -> F64:
         one, lock1 = _e.from_quaternion_one(_validate.unit_quaternion_floats(qf), axes, intrinsic)
         angles, locked = np.array(one), np.array(lock1)
     else:
-        qa = _validate.unit_quaternion(_validate.as_quaternion(q, "q"), "q")
+        qa = _validate.nonzero_quaternion(q, "q")
         kernels = (partial(_e.from_quaternion_one, axes=axes, intrinsic=intrinsic),
                    partial(_e.from_quaternion, axes=axes, intrinsic=intrinsic))
-        angles, lock = _batch.dispatch_pair(*kernels, [qa], [1], [(3,), ()])
-        locked = lock != 0
+        angles, locked = _batch.dispatch_pair(*kernels, [qa], [1], [(3,), ()], out_dtypes=_LOCK_TYPES)
     _warn_locked(locked, seq, "quaternions")
     return np.rad2deg(angles) if deg else angles
 

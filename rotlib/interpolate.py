@@ -31,8 +31,8 @@ F64 = NDArray[np.float64]
 def _endpoints(
     q0: ArrayLike, q1: ArrayLike, t: ArrayLike
 ) -> tuple[F64, F64, F64, tuple[int, ...]]:
-    a = _validate.unit_quaternion(_validate.as_quaternion(q0, "q0"), "q0")
-    b = _validate.unit_quaternion(_validate.as_quaternion(q1, "q1"), "q1")
+    a = _validate.nonzero_quaternion(q0, "q0")
+    b = _validate.nonzero_quaternion(q1, "q1")
     tt = _validate.as_array(t, "t")
     batch = _validate.broadcast_batch(("q0", a, 1), ("q1", b, 1), ("t", tt, 0))
     return a, b, tt, batch

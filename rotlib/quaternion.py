@@ -255,7 +255,7 @@ def rotate(q: ArrayLike, v: ArrayLike) -> F64:
     qf, vf = _validate.floats(q, 4), _validate.floats(v, 3)
     if qf is not None and vf is not None:
         return np.array(_q.rotate_one(_validate.unit_quaternion_floats(qf), vf))
-    qa, va = _unit(q), _validate.as_array(v, "v", (3,))
+    qa, va = _validate.nonzero_quaternion(q), _validate.as_array(v, "v", (3,))
     batch = _validate.broadcast_batch(("q", qa, 1), ("v", va, 1))
     return _batch.dispatch(_q.rotate_one, _q.rotate, [qa, va], [1, 1], (3,), batch)
 
@@ -287,8 +287,8 @@ def from_axis_angle(axis: ArrayLike, angle: ArrayLike) -> F64:
     >>> rl.quaternion.from_axis_angle([0, 0, 2], np.pi)  # exact at quarter turns
     array([0., 0., 0., 1.])
     """
-    k, theta = _validate.unit_axis(axis, angle)
-    return _q.from_axis_angle(k, theta)
+    k, theta, batch = _validate.axis_angle(axis, angle)
+    return _batch.dispatch(_q.from_axis_angle_one, _q.from_axis_angle, [k, theta], [1, 0], (4,), batch)
 
 
 def to_axis_angle(q: ArrayLike) -> tuple[F64, F64]:
@@ -323,7 +323,7 @@ def to_axis_angle(q: ArrayLike) -> tuple[F64, F64]:
     if qf is not None:
         axis, angle = _q.to_axis_angle_one(_validate.unit_quaternion_floats(qf))
         return np.array(axis), np.array(angle)
-    u = _unit(q)
+    u = _validate.nonzero_quaternion(q)
     return _batch.dispatch_pair(_q.to_axis_angle_one, _q.to_axis_angle, [u], [1], [(3,), ()])
 
 
@@ -376,7 +376,7 @@ def to_rotvec(q: ArrayLike) -> F64:
     qf = _validate.floats(q, 4)
     if qf is not None:
         return np.array(_q.to_rotvec_one(_validate.unit_quaternion_floats(qf)))
-    return _batch.dispatch(_q.to_rotvec_one, _q.to_rotvec, [_unit(q)], [1], (3,))
+    return _batch.dispatch(_q.to_rotvec_one, _q.to_rotvec, [_validate.nonzero_quaternion(q)], [1], (3,))
 
 
 def from_matrix(R: ArrayLike) -> F64:
@@ -478,6 +478,10 @@ def angle_between(p: ArrayLike, q: ArrayLike) -> F64:
     >>> float(np.degrees(rl.quaternion.angle_between(p, -q)))  # slide 25
     120.0
     """
-    pa, qa = _unit(p, "p"), _unit(q, "q")
-    _validate.broadcast_batch(("p", pa, 1), ("q", qa, 1))
-    return np.asarray(_q.angle_between(pa, qa))
+    pf, qf = _validate.floats(p, 4), _validate.floats(q, 4)
+    if pf is not None and qf is not None:
+        pu, qu = _validate.unit_quaternion_floats(pf, "p"), _validate.unit_quaternion_floats(qf, "q")
+        return np.array(_q.angle_between_one(pu, qu))
+    pa, qa = _validate.nonzero_quaternion(p, "p"), _validate.nonzero_quaternion(q, "q")
+    batch = _validate.broadcast_batch(("p", pa, 1), ("q", qa, 1))
+    return _batch.dispatch(_q.angle_between_one, _q.angle_between, [pa, qa], [1, 1], (), batch)

@@ -35,6 +35,8 @@ def _mats(rng, n):
 # name -> function of (rng, n) giving the positional arguments for a batch of n
 TABLE = {
     "quaternion.multiply": lambda g, n: (_quats(g, n), _quats(g, n)),
+    "quaternion.angle_between": lambda g, n: (3.0 * _quats(g, n), _quats(g, n)),
+    "quaternion.from_axis_angle": lambda g, n: (g.normal(size=(n, 3)), g.uniform(-4, 4, n)),
     "quaternion.rotate": lambda g, n: (_quats(g, n), g.normal(size=(n, 3))),
     "quaternion.to_axis_angle": lambda g, n: (_quats(g, n),),
     "quaternion.from_rotvec": lambda g, n: (g.normal(size=(n, 3)),),

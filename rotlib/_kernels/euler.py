@@ -107,7 +107,7 @@ def from_quaternion_one(
 def from_quaternion(
     q: F64, axes: tuple[int, int, int], intrinsic: bool, out: tuple[F64, F64] | None = None
 ) -> tuple[F64, F64]:
-    """Bernardes & Viollet's direct method. Returns (angles, locked mask as 0.0/1.0)."""
+    """Bernardes & Viollet's direct method. Returns (angles, locked mask)."""
     i, j, k, proper, sign = _pairs(axes, intrinsic)
     w, qi, qj, qk = q[..., 0], q[..., 1 + i], q[..., 1 + j], q[..., 1 + k] * sign
     if proper:
@@ -137,7 +137,7 @@ def from_quaternion(
         third = third * sign
         middle = middle - 0.5 * np.pi
     if out is None:
-        angles, lock = np.empty(q.shape[:-1] + (3,)), np.empty(q.shape[:-1])
+        angles, lock = np.empty(q.shape[:-1] + (3,)), np.empty(q.shape[:-1], dtype=bool)
     else:
         angles, lock = out
     lo, hi = (2, 0) if intrinsic else (0, 2)  # written straight into place: C-contiguous

@@ -17,8 +17,10 @@ def _sinc_one(u: float) -> float:
 
 
 def slerp_one(q0: list[float], q1: list[float], t: float, shortest: bool = True) -> list[float]:
-    """SLERP for one pair of unit quaternions at one t."""
+    """SLERP for one pair of non-zero quaternions (normalized here) at one t."""
     tt = t
+    q0 = _numerics.unit_floats(q0) or q0
+    q1 = _numerics.unit_floats(q1) or q1
     if shortest and sum(a * b for a, b in zip(q0, q1, strict=True)) < 0:
         q1 = [-c for c in q1]
     diff = math.hypot(*(a - b for a, b in zip(q0, q1, strict=True)))
@@ -43,6 +45,8 @@ def _sin_ratio(x: F64, omega: F64) -> F64:
 
 
 def slerp(q0: F64, q1: F64, t: F64, shortest: bool = True, out: F64 | None = None) -> F64:
+    q0, _ = _numerics.unit_rows(q0)
+    q1, _ = _numerics.unit_rows(q1)
     if shortest:
         d = np.einsum("...i,...i->...", q0, q1)
         q1 = np.where((d < 0)[..., None], -q1, q1)
@@ -68,8 +72,10 @@ def slerp(q0: F64, q1: F64, t: F64, shortest: bool = True, out: F64 | None = Non
 
 
 def nlerp_one(q0: list[float], q1: list[float], t: float, shortest: bool = True) -> list[float] | None:
-    """NLERP for one pair; None where the chord passes through zero."""
+    """NLERP for one pair (normalized here); None where the chord passes through zero."""
     tt = t
+    q0 = _numerics.unit_floats(q0) or q0
+    q1 = _numerics.unit_floats(q1) or q1
     if shortest and sum(a * b for a, b in zip(q0, q1, strict=True)) < 0:
         q1 = [-c for c in q1]
     s = max(1.0, abs(tt))  # scaled so that a huge t cannot overflow
@@ -79,6 +85,8 @@ def nlerp_one(q0: list[float], q1: list[float], t: float, shortest: bool = True)
 
 def nlerp(q0: F64, q1: F64, t: F64, shortest: bool) -> tuple[F64, F64]:
     """Normalized chords and their norms (a zero norm: no rotation there)."""
+    q0, _ = _numerics.unit_rows(q0)
+    q1, _ = _numerics.unit_rows(q1)
     if shortest:
         d = np.einsum("...i,...i->...", q0, q1)
         q1 = np.where((d < 0)[..., None], -q1, q1)

@@ -182,8 +182,8 @@ def from_matrix(R: F64, out: F64 | None = None) -> F64:
 
 
 def rotate_one(q: list[float], v: list[float]) -> list[float]:
-    """v' = v + w t + u x t with t = 2 u x v, for a unit quaternion (w, u)."""
-    w, ux, uy, uz = q
+    """v' = v + w t + u x t with t = 2 u x v, (w, u) the normalized non-zero ``q``."""
+    w, ux, uy, uz = _numerics.unit_floats(q) or q
     vx, vy, vz = v
     tx = 2.0 * (uy * vz - uz * vy)
     ty = 2.0 * (uz * vx - ux * vz)
@@ -196,6 +196,7 @@ def rotate_one(q: list[float], v: list[float]) -> list[float]:
 
 
 def rotate(q: F64, v: F64, out: F64 | None = None) -> F64:
+    q, _ = _numerics.unit_rows(q)
     w, ux, uy, uz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
     tx = 2.0 * (uy * vz - uz * vy)
@@ -256,12 +257,19 @@ def to_axis_angle(q: F64, out: tuple[F64, F64] | None = None) -> tuple[F64, F64]
 
 
 def from_axis_angle_one(k: list[float], theta: float) -> list[float]:
-    """(cos theta/2, k sin theta/2) for a unit axis k."""
+    """(cos theta/2, k sin theta/2), k the normalized axis (a zero axis gives the identity at theta 0)."""
     c, s = _numerics.half_sincos_float(theta)
+    k = _numerics.unit_floats(k) or [0.0, 0.0, 0.0]
     return [c, k[0] * s, k[1] * s, k[2] * s]
 
 
 def from_axis_angle(k: F64, theta: F64, out: F64 | None = None) -> F64:
+    """:func:`from_axis_angle_one` on arrays: axes of any scale."""
+    k, _ = _numerics.unit_rows(k)
+    return _from_unit_axis(k, theta, out)
+
+
+def _from_unit_axis(k: F64, theta: F64, out: F64 | None = None) -> F64:
     c, s = _numerics.half_sincos(theta)
     q = np.empty(np.broadcast_shapes(k.shape[:-1], theta.shape) + (4,)) if out is None else out
     q[..., 0] = c
@@ -271,10 +279,7 @@ def from_axis_angle(k: F64, theta: F64, out: F64 | None = None) -> F64:
 
 def from_rotvec_one(v: list[float]) -> list[float]:
     """Unit quaternion of a rotation vector (finite norm)."""
-    k = _numerics.unit_floats(v)
-    if k is None:
-        return [1.0, 0.0, 0.0, 0.0]
-    return from_axis_angle_one(k, math.hypot(*v))
+    return from_axis_angle_one(v, math.hypot(*v))
 
 
 def from_rotvec(v: F64, out: F64 | None = None) -> F64:
@@ -284,11 +289,24 @@ def from_rotvec(v: F64, out: F64 | None = None) -> F64:
     precision (sin(th/2) * k with k = v / th).
     """
     k, theta = _numerics.unit_rows(v)
-    return from_axis_angle(k, theta, out)
+    return _from_unit_axis(k, theta, out)
 
 
-def angle_between(p: F64, q: F64) -> F64:
-    """4 atan2(|p - q'|, |p + q'|) with q' = +-q on p's hemisphere, for unit p and q."""
+def angle_between_one(p: list[float], q: list[float]) -> float:
+    p = _numerics.unit_floats(p) or p
+    q = _numerics.unit_floats(q) or q
+    if sum(a * b for a, b in zip(p, q, strict=True)) < 0:
+        q = [-c for c in q]
+    d = math.hypot(*(a - b for a, b in zip(p, q, strict=True)))
+    return 4.0 * math.atan2(d, math.hypot(*(a + b for a, b in zip(p, q, strict=True))))
+
+
+def angle_between(p: F64, q: F64, out: F64 | None = None) -> F64:
+    """4 atan2(|p - q'|, |p + q'|) with q' = +-q on p's hemisphere, p and q normalized."""
+    p, _ = _numerics.unit_rows(p)
+    q, _ = _numerics.unit_rows(q)
     d = np.einsum("...i,...i->...", p, q)
     q = np.where((d < 0)[..., None], -q, q)
-    return np.asarray(4.0 * np.arctan2(_numerics.norm(p - q), _numerics.norm(p + q)))
+    res = np.arctan2(_numerics.norm(p - q), _numerics.norm(p + q), out=out)
+    res *= 4.0
+    return np.asarray(res)
