@@ -260,3 +260,13 @@ def random_quaternions(n, rng):
     """n uniformly distributed random rotations as unit quaternions (n, 4), from the generator rng."""
     q = rng.standard_normal((n, 4))
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+# %% ex-averaging-uniform wrong: ignores rng and draws from a fresh unseeded generator
+import numpy as np
+
+
+def random_quaternions(n, rng):
+    """n uniformly distributed random rotations as unit quaternions (n, 4), from the generator rng."""
+    q = np.random.default_rng().standard_normal((n, 4))
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
