@@ -100,7 +100,9 @@ def test_assert_close_single_case_message():
         "compose(R1, R2) with R1 = rot_z(90°), R2 = rot_x(90°): "
         "expected [[0, 0, 1], [1, 0, 0], [0, 1, 0]], got [[0, -1, 0], [0, 0, -1], [1, 0, 0]]"
     )
-    assert "largest error 1 at index (0, 2) > atol 1e-12" in str(ei.value)
+    # rot_z(90°) and rot_x(90°) are exact, so entries (0, 1) and (0, 2) are both off by
+    # exactly 1: the message names the first of the tied entries.
+    assert "largest error 1 at index (0, 1) > atol 1e-12" in str(ei.value)
 
 
 def test_assert_close_scalar_in_degrees():
