@@ -33,7 +33,8 @@ BLOCK = 2048
 def rows(a: F64, t: int, batch: tuple[int, ...]) -> list[list[float]]:
     """The rows of a validated array as Python floats, broadcast to ``batch``."""
     tail = a.shape[a.ndim - t :]
-    b = np.broadcast_to(a, batch + tail).reshape((-1, math.prod(tail)))
+    b = a if a.shape[: a.ndim - t] == batch else np.broadcast_to(a, batch + tail)
+    b = b.reshape((-1, math.prod(tail)))
     out: list[list[float]] = b.tolist()
     return out
 
@@ -127,7 +128,9 @@ def _dispatch(
         return small(one, arrays, tails, batch, out_tails)
     if n <= BLOCK:
         return many(*arrays)
-    return blockwise(many, arrays, tails, batch, out_tails, out_dtypes=out_dtypes)
+    # one float out per rotation (an angle): smaller blocks keep the temporaries below the output
+    block = BLOCK // 2 if not isinstance(out_tails, list) and math.prod(out_tails) <= 1 else BLOCK
+    return blockwise(many, arrays, tails, batch, out_tails, block, out_dtypes)
 
 
 def dispatch_pair(

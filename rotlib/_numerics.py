@@ -167,8 +167,9 @@ def half_sincos(angle: F64) -> tuple[F64, F64]:
     h = 0.5 * angle
     c, s = np.asarray(np.cos(h)), np.asarray(np.sin(h))
     k = np.rint(angle * (1.0 / HALF_PI))
-    exact = (k * HALF_PI == angle) & (np.abs(k) <= _QUARTERS)
+    exact = k * HALF_PI == angle
     if exact.any():
+        exact &= np.abs(k) <= _QUARTERS
         i = k[exact].astype(np.int64) % 8
         c[exact] = _HALF_COS_A[i]
         s[exact] = _HALF_SIN_A[i]

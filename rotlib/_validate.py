@@ -175,7 +175,10 @@ BLOCK_CHECK = 4096
 
 def check_rotations(arr: F64, name: str, tol: float) -> F64:
     """Raise unless the float64 (..., 3, 3) array ``arr`` holds rotations; return it."""
-    if arr.size > 9 * BLOCK_CHECK:
+    if arr.size <= 36:  # a few matrices: the same test in Python floats is cheaper
+        if all(_numerics.is_rotation_floats(r, tol) for r in arr.reshape(-1, 9).tolist()):
+            return arr
+    elif arr.size > 9 * BLOCK_CHECK:
         # Large batches: a cheap pass block by block (in cache); the full
         # diagnosis below runs only to word the error.
         flat = arr.reshape(-1, 3, 3)

@@ -20,7 +20,12 @@ def exp_one(v: list[float]) -> list[float]:
 
 
 def exp(v: F64, out: F64 | None = None) -> F64:
-    return _q.to_matrix(_q.from_rotvec(v), out)
+    """exp on arrays: the quaternion rows of the vectors straight into the matrix rows."""
+    n = v.size // 3
+    if out is None:
+        out = np.empty(v.shape[:-1] + (3, 3))
+    _q.matrix_rows(_q.rotvec_rows(v.reshape(n, 3).T), out.reshape(n, 9))
+    return out
 
 
 def log_one(r: list[float]) -> list[float]:

@@ -65,53 +65,68 @@ def canonical(q: F64) -> F64:
 # Quaternion -> matrix, with the normalization folded in
 # ---------------------------------------------------------------------------
 
-# Products q_i q_j for the ten pairs: ww xx yy zz wx wy wz xy xz yz.
-_I = np.array([0, 1, 2, 3, 0, 0, 0, 1, 1, 2])
-_J = np.array([0, 1, 2, 3, 1, 2, 3, 2, 3, 3])
-# Entry k of R (row-major) = (diag_k * n2 + F_k (P[A_k] + S_k P[B_k])) / n2.
-_A = np.array([2, 7, 8, 7, 1, 9, 8, 9, 1])
-_B = np.array([3, 6, 5, 6, 3, 4, 5, 4, 2])
-_S = np.array([1.0, -1.0, 1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0])
-_F = np.array([-2.0, 2.0, 2.0, 2.0, -2.0, 2.0, 2.0, 2.0, -2.0])
-
-
 def to_matrix_one(q: list[float]) -> list[float]:
     r"""Row-major matrix of a non-zero quaternion of moderate scale (not necessarily unit).
 
-    .. math:: R = I + \frac{2}{\lVert q\rVert^2}\,(\ldots) ,
+    .. math:: R = I + s \begin{pmatrix} -(y^2 + z^2) & xy - wz & xz + wy \\
+              xy + wz & -(x^2 + z^2) & yz - wx \\ xz - wy & yz + wx & -(x^2 + y^2)
+              \end{pmatrix}, \qquad s = \frac{2}{w^2 + x^2 + y^2 + z^2}
 
-    each entry a quadratic form divided by :math:`\lVert q\rVert^2` once, so
-    the normalization costs one division per entry and exact quarter turns
-    (equal components) give exact zeros and ones.
+    The normalization folds into the one factor :math:`s`; with
+    :math:`n^2 = (w^2 + x^2) + (y^2 + z^2)` summed in that order, exact
+    quarter turns (components equal in magnitude) give exact zeros and ones.
     """
     w, x, y, z = q
-    ww, xx, yy, zz = w * w, x * x, y * y, z * z
-    wx, wy, wz = w * x, w * y, w * z
-    xy, xz, yz = x * y, x * z, y * z
-    n2 = (ww + xx) + (yy + zz)
+    s = 2.0 / ((w * w + x * x) + (y * y + z * z))
+    xs, ys, zs = x * s, y * s, z * s
+    wx, wy, wz = w * xs, w * ys, w * zs
+    xx, xy, xz = x * xs, x * ys, x * zs
+    yy, yz, zz = y * ys, y * zs, z * zs
     return [
-        (n2 - 2.0 * (yy + zz)) / n2, 2.0 * (xy - wz) / n2, 2.0 * (xz + wy) / n2,
-        2.0 * (xy + wz) / n2, (n2 - 2.0 * (xx + zz)) / n2, 2.0 * (yz - wx) / n2,
-        2.0 * (xz - wy) / n2, 2.0 * (yz + wx) / n2, (n2 - 2.0 * (xx + yy)) / n2,
+        1.0 - (yy + zz), xy - wz, xz + wy,
+        xy + wz, 1.0 - (xx + zz), yz - wx,
+        xz - wy, yz + wx, 1.0 - (xx + yy),
     ]
+
+
+# M[i, j] = c_i * (s c_{j+1}) for the rows c = (w, x, y, z), flattened to 12 rows:
+# 0 wx 1 wy 2 wz 3 xx 4 xy 5 xz 6 yx 7 yy 8 yz 9 zx 10 zy 11 zz.
+# Entry k of R (row-major) is M[_A[k]] + _SIGN[k] * M[_B[k]], then 1 - that on the diagonal.
+_A = np.array([7, 4, 5, 4, 3, 8, 5, 8, 3])
+_B = np.array([11, 2, 1, 2, 11, 0, 1, 0, 7])
+_SIGN = np.array([1.0, -1.0, 1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0])[:, None]
 
 
 def to_matrix(q: F64, out: F64 | None = None) -> F64:
     """:func:`to_matrix_one` on arrays: (..., 4) non-zero quaternions of moderate scale."""
-    P = q[..., _I]
-    P *= q[..., _J]
-    n2 = (P[..., 0] + P[..., 1]) + (P[..., 2] + P[..., 3])
-    T = P[..., _B]
-    T *= _S
-    T += P[..., _A]
-    T *= _F
-    T[..., 0] += n2
-    T[..., 4] += n2
-    T[..., 8] += n2
-    shape = q.shape[:-1] + (3, 3)
+    n = q.size // 4
     if out is None:
-        out = np.empty(shape)
-    np.divide(T, n2[..., None], out=out.reshape(q.shape[:-1] + (9,)))
+        out = np.empty(q.shape[:-1] + (3, 3))
+    matrix_rows(q.reshape(n, 4).T, out.reshape(n, 9))
+    return out
+
+
+def matrix_rows(c: F64, out: F64) -> F64:
+    """:func:`to_matrix_one` on component rows: ``c`` is (4, n) (rows w, x, y, z), ``out`` (n, 9).
+
+    The same arithmetic in the same order as :func:`to_matrix_one`, in a
+    dozen NumPy calls on whole rows; the nine entries reach ``out`` in one
+    transposed write.
+    """
+    c = np.ascontiguousarray(c)
+    sq = c * c
+    n2 = sq[0] + sq[1]
+    n2 += sq[2] + sq[3]
+    s = np.divide(2.0, n2, out=n2)
+    M = c[:, None, :] * (c[1:] * s)[None, :, :]  # (4, 3, n): c_i * (s c_j)
+    Mf = M.reshape(12, -1)
+    T = Mf[_A]
+    U = Mf[_B]
+    U *= _SIGN
+    T += U
+    d = T[0::4]
+    np.subtract(1.0, d, out=d)
+    out.T[...] = T
     return out
 
 
@@ -278,18 +293,55 @@ def _from_unit_axis(k: F64, theta: F64, out: F64 | None = None) -> F64:
 
 
 def from_rotvec_one(v: list[float]) -> list[float]:
-    """Unit quaternion of a rotation vector (finite norm)."""
+    r"""Unit quaternion :math:`(\cos\frac\theta2, \mathbf v \sin\frac\theta2 / \theta)` of a rotation vector.
+
+    :math:`\theta = \lVert\mathbf v\rVert` (finite). Vectors shorter than
+    1e-150 or longer than 1e150 go through the exactly scaled unit axis
+    instead, so that tiny vectors keep their direction to full precision.
+    """
+    x, y, z = v
+    theta = math.sqrt((x * x + y * y) + z * z)
+    if _numerics.TINY <= theta <= _numerics.HUGE:
+        c, s = _numerics.half_sincos_float(theta)
+        h = s / theta
+        return [c, x * h, y * h, z * h]
     return from_axis_angle_one(v, math.hypot(*v))
 
 
 def from_rotvec(v: F64, out: F64 | None = None) -> F64:
-    """Unit quaternions of rotation vectors with finite norms: (cos th/2, k sin th/2).
+    """:func:`from_rotvec_one` on arrays (..., 3) of vectors with finite norms."""
+    n = v.size // 3
+    q = np.empty(v.shape[:-1] + (4,)) if out is None else out
+    q.reshape(n, 4).T[...] = rotvec_rows(v.reshape(n, 3).T)
+    return q
 
-    Through the unit axis, so tiny vectors keep their direction to full
-    precision (sin(th/2) * k with k = v / th).
-    """
-    k, theta = _numerics.unit_rows(v)
-    return _from_unit_axis(k, theta, out)
+
+def rotvec_rows(c: F64) -> F64:
+    """:func:`from_rotvec_one` on component rows: (3, n) rows x, y, z in, (4, n) rows w, x, y, z out."""
+    c = np.ascontiguousarray(c)
+    with np.errstate(over="ignore"):  # huge vectors: recomputed below, scaled
+        t2 = c[0] * c[0]
+        t2 += c[1] * c[1]
+        t2 += c[2] * c[2]
+    theta = np.sqrt(t2, out=t2)
+    Q = np.empty((4, c.shape[1]))
+    if theta.size == 0:
+        return Q
+    extreme = theta.min() < _numerics.TINY or theta.max() > _numerics.HUGE
+    if extreme:
+        bad = ~((theta >= _numerics.TINY) & (theta <= _numerics.HUGE))
+        theta[bad] = 0.0  # placeholders, recomputed below
+    cw, s = _numerics.half_sincos(theta)
+    Q[0] = cw
+    h = np.full(theta.shape, 0.5)
+    np.divide(s, theta, out=h, where=theta > 0)
+    np.multiply(c, h, out=Q[1:])
+    if extreme:
+        k, th = _numerics.unit_rows(np.ascontiguousarray(c[:, bad].T))
+        cb, sb = _numerics.half_sincos(th)
+        Q[0, bad] = cb
+        Q[1:, bad] = (k * sb[:, None]).T
+    return Q
 
 
 def angle_between_one(p: list[float], q: list[float]) -> float:
