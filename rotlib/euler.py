@@ -214,7 +214,9 @@ def from_matrix(R: ArrayLike, seq: str, degrees: bool = False) -> F64:
     Parameters
     ----------
     R : array_like, shape (..., 3, 3)
-        Rotation matrices.
+        Rotation matrices, accepted by the rule of
+        :func:`rotlib.so3.is_rotation_matrix`: :math:`\max|R^\top R - I| \le
+        \max(10^{-9}, 8\varepsilon)` for the input's dtype, and :math:`\det R > 0`.
     seq : str
         One of :data:`SEQUENCES`.
     degrees : bool

@@ -167,7 +167,9 @@ def lerp_matrix(R0: ArrayLike, R1: ArrayLike, t: ArrayLike) -> F64:
     Parameters
     ----------
     R0, R1 : array_like, shape (..., 3, 3)
-        Rotation matrices.
+        Rotation matrices, accepted by the rule of
+        :func:`rotlib.so3.is_rotation_matrix`: :math:`\max|R^\top R - I| \le
+        \max(10^{-9}, 8\varepsilon)` for the input's dtype, and :math:`\det R > 0`.
     t : array_like, shape (...)
 
     Returns

@@ -391,7 +391,9 @@ def from_matrix(R: ArrayLike) -> F64:
     Parameters
     ----------
     R : array_like, shape (..., 3, 3)
-        Rotation matrices.
+        Rotation matrices, accepted by the rule of
+        :func:`rotlib.so3.is_rotation_matrix`: :math:`\max|R^\top R - I| \le
+        \max(10^{-9}, 8\varepsilon)` for the input's dtype, and :math:`\det R > 0`.
 
     Returns
     -------

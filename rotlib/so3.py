@@ -368,7 +368,9 @@ def angle_between(R1: ArrayLike, R2: ArrayLike) -> F64:
     Parameters
     ----------
     R1, R2 : array_like, shape (..., 3, 3)
-        Rotation matrices; the batch shapes broadcast.
+        Rotation matrices (the rule of :func:`is_rotation_matrix`:
+        :math:`\max|R^\top R - I| \le \max(10^{-9}, 8\varepsilon)`, :math:`\det R > 0`);
+        the batch shapes broadcast.
 
     Returns
     -------
