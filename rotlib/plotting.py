@@ -17,9 +17,13 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import animation
+from numpy.typing import ArrayLike
 
 from . import euler as _euler_mod
 from . import so3 as _so3_mod
@@ -30,7 +34,9 @@ __all__ = ["axes3d", "draw_frame", "draw_gimbal", "animate", "to_jshtml"]
 AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")
 
 
-def axes3d(ax=None, lim: float = 1.2, title: str | None = None, figsize=(4, 4)):
+def axes3d(
+    ax: Any = None, lim: float = 1.2, title: str | None = None, figsize: tuple[float, float] = (4, 4)
+) -> Any:
     """Return a 3-D axes with equal aspect, limits ``[-lim, lim]`` and labels.
 
     Parameters
@@ -65,15 +71,15 @@ def axes3d(ax=None, lim: float = 1.2, title: str | None = None, figsize=(4, 4)):
 
 
 def draw_frame(
-    ax,
-    R=None,
-    origin=(0.0, 0.0, 0.0),
+    ax: Any,
+    R: ArrayLike | None = None,
+    origin: ArrayLike = (0.0, 0.0, 0.0),
     scale: float = 1.0,
     label: str | None = None,
     alpha: float = 1.0,
     linewidth: float = 2.0,
-    colors=AXIS_COLORS,
-):
+    colors: tuple[str, str, str] = AXIS_COLORS,
+) -> list[Any]:
     r"""Draw the frame :math:`R` as a triad of arrows (x red, y green, z blue).
 
     The columns of :math:`R` are the rotated frame's axes expressed in the
@@ -123,7 +129,7 @@ def _ring(radius: float, axis: int, n: int = 64) -> np.ndarray:
     return pts
 
 
-def draw_gimbal(ax, angles, seq: str = "ZYX", degrees: bool = False):
+def draw_gimbal(ax: Any, angles: ArrayLike, seq: str = "ZYX", degrees: bool = False) -> list[Any]:
     r"""Draw a three-ring gimbal rig set to the Euler angles ``angles``.
 
     Ring ``n`` (outermost first) spins about the ``n``-th axis of an
@@ -175,7 +181,7 @@ def draw_gimbal(ax, angles, seq: str = "ZYX", degrees: bool = False):
     return artists
 
 
-def animate(fig, update, frames, interval: int = 80, blit: bool = False):
+def animate(fig: Any, update: Callable[..., Any], frames: Any, interval: int = 80, blit: bool = False) -> Any:
     """Wrap :class:`matplotlib.animation.FuncAnimation` with the course's defaults.
 
     Parameters

@@ -1,4 +1,4 @@
-"""The error contract (CONVENTIONS §3): bad input gets a ValueError naming the argument.
+"""The error contract (README and book/api.md): bad input gets a ValueError naming the argument.
 
 Each bad input is its own test id. The argument name expected in the message is
 read from the function's signature, so the test checks that the message names
