@@ -156,6 +156,7 @@ def make_data(n: int, rng: np.random.Generator) -> dict:
     return {
         "q": q, "p": p, "R": R, "R2": R2, "angles": angles, "rotvec": rotvec,
         "axis": axis, "angle": angle, "v": rng.standard_normal((n, 3)), "t": rng.random(n),
+        "drifted": R + 1e-6 * rng.standard_normal((n, 3, 3)),
     }
 
 
@@ -226,6 +227,9 @@ CASES = [
     Case("matrix angle_between", lambda d: rl.so3.angle_between(d["R"], d["R2"]),
          lambda d: (Rotation.from_matrix(d["R"]).inv() * Rotation.from_matrix(d["R2"])).magnitude()),
     Case("slerp", lambda d: rl.interpolate.slerp(d["q"], d["p"], d["t"]), _sp_slerp),
+    # SciPy's from_matrix also projects a drifted matrix onto SO(3) (its own method)
+    Case("orthonormalize (SVD)", lambda d: rl.so3.orthonormalize(d["drifted"]),
+         lambda d: Rotation.from_matrix(d["drifted"]).as_matrix()),
 ]
 
 

@@ -144,3 +144,16 @@ def dispatch_pair(
 ) -> tuple[F64, F64]:
     """:func:`dispatch` for kernels with two outputs (of the given dtypes, float64 by default)."""
     return cast("tuple[F64, F64]", _dispatch(one, many, arrays, tails, out_tails, batch, out_dtypes))
+
+
+def arrays_pair(
+    many: Callable[..., Any],
+    arrays: Sequence[F64],
+    tails: Sequence[int],
+    out_tails: list[tuple[int, ...]],
+) -> tuple[F64, F64]:
+    """An array kernel with two outputs and no single-rotation form: one call, or blockwise."""
+    batch = np.broadcast_shapes(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
+    if math.prod(batch) <= BLOCK:
+        return cast("tuple[F64, F64]", many(*arrays))
+    return cast("tuple[F64, F64]", blockwise(many, arrays, tails, batch, out_tails))

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _batch, _numerics, _validate
+from . import _batch, _validate
 from ._kernels import quaternion as _q
 from ._kernels import so3 as _so3
 
@@ -330,22 +330,18 @@ def orthonormalize(R: ArrayLike, method: str = "svd") -> F64:
     """
     _validate.as_choice(method, "method", ("svd", "gram_schmidt"))
     M = _validate.as_array(R, "R", (3, 3))
-    # exact power-of-two scaling per matrix: any scale works alike
-    scale = _numerics.matrix_scale(M)
-    M = M * scale[..., None, None]
-    if method == "svd":
-        Q, sv = _so3.orthonormalize_svd(M)
-        if M.size and not (sv[..., 2] > _RANK_TOL * sv[..., 0]).all():
-            raise ValueError(
-                "R is zero or rank-deficient (smallest singular value <= 1e-12 x the largest): "
-                "it has no unique nearest rotation"
-            )
-        return Q
-    Q, nx, ratio = _so3.orthonormalize_gram_schmidt(M)
-    if M.size and not (nx > 0).all():
-        raise ValueError("R has a zero first column: Gram-Schmidt is undefined")
-    if M.size and not (ratio > _RANK_TOL).all():
-        raise ValueError("R has parallel first and second columns: Gram-Schmidt is undefined")
+    kernel = _so3.orthonormalize_svd if method == "svd" else _so3.orthonormalize_gram_schmidt
+    Q, ratio = _batch.arrays_pair(kernel, [M], [2], [(3, 3), ()])
+    if method == "svd" and not (ratio > _RANK_TOL).all():
+        raise ValueError(
+            "R is zero or rank-deficient (smallest singular value <= 1e-12 x the largest): "
+            "it has no unique nearest rotation"
+        )
+    if method == "gram_schmidt":
+        if not (ratio >= 0).all():
+            raise ValueError("R has a zero first column: Gram-Schmidt is undefined")
+        if not (ratio > _RANK_TOL).all():
+            raise ValueError("R has parallel first and second columns: Gram-Schmidt is undefined")
     return Q
 
 

@@ -127,3 +127,18 @@ def test_single_small_array_and_blockwise_paths_agree(name, monkeypatch):
     one_batch = _call(name, tuple(a[:1] if isinstance(a, np.ndarray) else a for a in args))
     for a, b in zip(big, one_batch, strict=True):
         assert b.shape == a[:1].shape and np.max(np.abs(a[:1] - b)) <= ULP * 4, name
+
+
+@pytest.mark.parametrize("method", ["svd", "gram_schmidt"])
+def test_orthonormalize_blockwise_equals_one_call(method, monkeypatch):
+    """orthonormalize has no float path, but goes blockwise for large batches."""
+    rng = np.random.default_rng(5)
+    M = _mats(rng, 37) + 1e-3 * rng.normal(size=(37, 3, 3))
+    one = rl.so3.orthonormalize(M, method)
+    monkeypatch.setattr(_batch, "BLOCK", 8)
+    blocked = rl.so3.orthonormalize(M, method)
+    assert np.max(np.abs(one - blocked)) == 0.0 and blocked.flags.c_contiguous
+    M[30] = 0.0  # an error in the last block still names R
+    with pytest.raises(ValueError, match="^R "):
+        rl.so3.orthonormalize(M, method)
+    assert rl.so3.orthonormalize(np.empty((0, 3, 3)), method).shape == (0, 3, 3)

@@ -114,25 +114,41 @@ def relative_angle(R1: F64, R2: F64, out: F64 | None = None) -> F64:
     return out
 
 
-def orthonormalize_svd(R: F64) -> tuple[F64, F64]:
-    """Nearest rotation (Higham 1989) of matrices scaled to unit size; also the singular values."""
-    U, sv, Vt = np.linalg.svd(R)
+def orthonormalize_svd(M: F64, out: tuple[F64, F64] | None = None) -> tuple[F64, F64]:
+    """Nearest rotations (Higham 1989) and the ratio of the smallest to the largest singular value.
+
+    Each matrix is first scaled exactly by a power of two, so any scale works alike.
+    """
+    M = M * _numerics.matrix_scale(M)[..., None, None]
+    U, sv, Vt = np.linalg.svd(M)
     d = np.sign(_numerics.det3(U) * _numerics.det3(Vt))
     d = np.where(d == 0, 1.0, d)
-    U = U.copy()
     U[..., :, 2] *= d[..., None]
     Q = np.matmul(U, Vt)
     # LAPACK's factors are orthogonal to a few ulps only (~4e-15 here); one
     # Newton-Schulz step, Q <- Q (3 I - Q^T Q) / 2, brings that to ~1e-16.
     Q = 1.5 * Q - 0.5 * np.matmul(Q, np.matmul(np.swapaxes(Q, -1, -2), Q))
-    return np.ascontiguousarray(Q), sv
+    ratio = np.divide(sv[..., 2], sv[..., 0], out=np.zeros(sv.shape[:-1]), where=sv[..., 0] > 0)
+    if out is None:
+        return np.ascontiguousarray(Q), ratio
+    out[0][...] = Q
+    out[1][...] = ratio
+    return out
 
 
-def orthonormalize_gram_schmidt(R: F64) -> tuple[F64, F64, F64]:
-    """Gram-Schmidt on the first two columns; also |x|, |y_perp| and |y| for the rank test."""
-    x, nx = _numerics.unit_rows(np.ascontiguousarray(R[..., :, 0]))
-    y0 = np.ascontiguousarray(R[..., :, 1])
+def orthonormalize_gram_schmidt(M: F64, out: tuple[F64, F64] | None = None) -> tuple[F64, F64]:
+    """Gram-Schmidt on the first two columns, and |y_perp| / |y| (-1 for a zero first column)."""
+    M = M * _numerics.matrix_scale(M)[..., None, None]
+    x, nx = _numerics.unit_rows(np.ascontiguousarray(M[..., :, 0]))
+    y0 = np.ascontiguousarray(M[..., :, 1])
     y = y0 - np.einsum("...i,...i->...", x, y0)[..., None] * x
     yu, ny = _numerics.unit_rows(y)
     z = np.cross(x, yu)
-    return np.stack([x, yu, z], axis=-1), nx, ny / np.where(nx > 0, _numerics.norm(y0), 1.0)
+    n0 = _numerics.norm(y0)
+    ratio = np.where(nx > 0, np.divide(ny, n0, out=np.zeros(ny.shape), where=n0 > 0), -1.0)
+    Q = np.stack([x, yu, z], axis=-1)
+    if out is None:
+        return Q, ratio
+    out[0][...] = Q
+    out[1][...] = ratio
+    return out
