@@ -11,6 +11,8 @@ number to read (< 1: rotlib faster). SciPy's conversions into and out of
 
 Memory: peak bytes allocated during one call (``tracemalloc``, which NumPy
 reports its buffers to) over the bytes of the call's output, at N = 10**5.
+SciPy's figure in parentheses counts only what tracemalloc sees (its Cython
+code allocates some buffers outside NumPy), so it is a lower bound.
 
 Targets (issue 12): ratio <= 0.5 on a true single, <= 1.0 at every other size,
 peak memory <= 1.3 x the output. The table is printed as Markdown and saved
@@ -276,8 +278,8 @@ def run(repeats: int, only: str | None, sizes: list[str], out: Path | None) -> i
         for case in cases:
             mem[case.name] = (peak_ratio(lambda c=case: c.rl_fn(dm)), peak_ratio(lambda c=case: c.sp_fn(dm)))
     labels = [lab for lab, _ in SIZES if lab in sizes]
-    lines = ["| operation | " + " | ".join(labels) + (" | memory rotlib (SciPy), N = 1e5 |" if mem else " |"),
-             "|---|" + "---:|" * (len(labels) + (1 if mem else 0))]
+    head = ["operation"] + labels + (["memory rotlib (SciPy), N = 1e5"] if mem else [])
+    lines = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
     misses = 0
     for case in cases:
         cells = []
@@ -291,10 +293,11 @@ def run(repeats: int, only: str | None, sizes: list[str], out: Path | None) -> i
             misses += m_rl > 1.3
             cells.append(f"{m_rl:.2f}x{' **!**' if m_rl > 1.3 else ''} ({m_sp:.2f}x)")
         lines.append(f"| {case.name} | " + " | ".join(cells) + " |")
-    lines += ["", "rotlib time per call:", "",
-              "| operation | " + " | ".join(labels) + " |", "|---|" + "---:|" * len(labels)]
-    for case in cases:
-        lines.append(f"| {case.name} | " + " | ".join(_fmt(times[case.name, lab]) for lab in labels) + " |")
+    if labels:
+        lines += ["", "rotlib time per call:", "",
+                  "| operation | " + " | ".join(labels) + " |", "|---|" + "---:|" * len(labels)]
+        for case in cases:
+            lines.append(f"| {case.name} | " + " | ".join(_fmt(times[case.name, lab]) for lab in labels) + " |")
     lines += ["", f"Ratios are rotlib / SciPy time (min of {repeats} interleaved repeats). Goals: <= 0.5 "
               "for a single rotation, <= 1.0 at every other size, peak memory <= 1.3x the output "
               f"(**!** marks a miss: {misses} here)."]
