@@ -297,7 +297,8 @@ def run(repeats: int, only: str | None, sizes: list[str], out: Path | None) -> i
         lines += ["", "rotlib time per call:", "",
                   "| operation | " + " | ".join(labels) + " |", "|---|" + "---:|" * len(labels)]
         for case in cases:
-            lines.append(f"| {case.name} | " + " | ".join(_fmt(times[case.name, lab]) for lab in labels) + " |")
+            cells = " | ".join(_fmt(times[case.name, lab]) for lab in labels)
+            lines.append(f"| {case.name} | {cells} |")
     lines += ["", f"Ratios are rotlib / SciPy time (min of {repeats} interleaved repeats). Goals: <= 0.5 "
               "for a single rotation, <= 1.0 at every other size, peak memory <= 1.3x the output "
               f"(**!** marks a miss: {misses} here)."]
