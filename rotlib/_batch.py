@@ -122,7 +122,10 @@ def _dispatch(
     out_dtypes: list[type] | None = None,
 ) -> Any:
     if batch is None:
-        batch = np.broadcast_shapes(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
+        if len(arrays) == 1:  # the common case, without NumPy's broadcast machinery
+            batch = arrays[0].shape[: arrays[0].ndim - tails[0]]
+        else:
+            batch = np.broadcast_shapes(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
     n = math.prod(batch)
     if 0 < n <= SMALL:
         return small(one, arrays, tails, batch, out_tails)
