@@ -33,7 +33,8 @@ BLOCK = 2048
 def rows(a: F64, t: int, batch: tuple[int, ...]) -> list[list[float]]:
     """The rows of a validated array as Python floats, broadcast to ``batch``."""
     tail = a.shape[a.ndim - t :]
-    b = np.broadcast_to(a, batch + tail).reshape((-1, math.prod(tail)))
+    b = a if a.shape[: a.ndim - t] == batch else np.broadcast_to(a, batch + tail)
+    b = b.reshape((-1, math.prod(tail)))
     out: list[list[float]] = b.tolist()
     return out
 
@@ -121,13 +122,18 @@ def _dispatch(
     out_dtypes: list[type] | None = None,
 ) -> Any:
     if batch is None:
-        batch = np.broadcast_shapes(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
+        if len(arrays) == 1:  # the common case, without NumPy's broadcast machinery
+            batch = arrays[0].shape[: arrays[0].ndim - tails[0]]
+        else:
+            batch = np.broadcast_shapes(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
     n = math.prod(batch)
     if 0 < n <= SMALL:
         return small(one, arrays, tails, batch, out_tails)
     if n <= BLOCK:
         return many(*arrays)
-    return blockwise(many, arrays, tails, batch, out_tails, out_dtypes=out_dtypes)
+    # one float out per rotation (an angle): smaller blocks keep the temporaries below the output
+    block = BLOCK // 2 if not isinstance(out_tails, list) and math.prod(out_tails) <= 1 else BLOCK
+    return blockwise(many, arrays, tails, batch, out_tails, block, out_dtypes)
 
 
 def dispatch_pair(
@@ -141,3 +147,16 @@ def dispatch_pair(
 ) -> tuple[F64, F64]:
     """:func:`dispatch` for kernels with two outputs (of the given dtypes, float64 by default)."""
     return cast("tuple[F64, F64]", _dispatch(one, many, arrays, tails, out_tails, batch, out_dtypes))
+
+
+def arrays_pair(
+    many: Callable[..., Any],
+    arrays: Sequence[F64],
+    tails: Sequence[int],
+    out_tails: list[tuple[int, ...]],
+) -> tuple[F64, F64]:
+    """An array kernel with two outputs and no single-rotation form: one call, or blockwise."""
+    batch = np.broadcast_shapes(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
+    if math.prod(batch) <= BLOCK:
+        return cast("tuple[F64, F64]", many(*arrays))
+    return cast("tuple[F64, F64]", blockwise(many, arrays, tails, batch, out_tails))
