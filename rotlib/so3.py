@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _batch, _validate
+from . import _batch, _numerics, _validate
 from ._kernels import quaternion as _q
 from ._kernels import so3 as _so3
 
