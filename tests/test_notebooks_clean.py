@@ -1,4 +1,4 @@
-"""Structural checks of the chapter notebooks (see the notebook spec in CONVENTIONS §5).
+"""Structural checks of the chapter notebooks (the notebook rules of book/instructors.md).
 
 Every notebook in ``notebooks/`` must be committed clean (no outputs, no execution
 counts), be valid nbformat, name the slides it covers, end with an "## Exercises"
