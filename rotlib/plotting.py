@@ -17,6 +17,9 @@ Examples
 
 from __future__ import annotations
 
+import base64
+import re
+
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import animation
@@ -26,7 +29,7 @@ from .euler import _parse
 from .euler import to_matrix as _euler_to_matrix
 from .so3 import _elementary
 
-__all__ = ["axes3d", "draw_frame", "draw_gimbal", "animate", "to_jshtml"]
+__all__ = ["axes3d", "draw_frame", "draw_gimbal", "animate", "to_jshtml", "JSAnimation", "first_frame_png"]
 
 AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")
 
@@ -195,12 +198,83 @@ def animate(fig, update, frames, interval: int = 80, blit: bool = False):
     return animation.FuncAnimation(fig, update, frames=frames, interval=interval, blit=blit)
 
 
-def to_jshtml(anim, default_mode: str = "loop"):
-    """Render an animation as a self-contained JavaScript player.
+_FIRST_FRAME = re.compile(r'frames\[0\]\s*=\s*"data:image/png;base64,([^"]*)"')
+_PLAYER_IMG = re.compile(r'(<img\b[^>]*\bid="_anim_img[^"]*")')
 
-    The frames are embedded in the HTML, so the player works on the static
-    site without a kernel. The figure is closed so that the notebook does not
-    also show its last frame as a still image.
+
+def first_frame_png(html: str) -> bytes:
+    """The first frame (PNG bytes) embedded in a matplotlib ``to_jshtml`` player.
+
+    Parameters
+    ----------
+    html : str
+        The player's HTML, as written by :meth:`matplotlib.animation.Animation.to_jshtml`
+        with the default PNG frame format.
+
+    Returns
+    -------
+    bytes
+        The PNG file of frame 0.
+
+    Raises
+    ------
+    ValueError
+        If ``html`` holds no PNG frame 0 (not a matplotlib player, or not PNG frames).
+    """
+    m = _FIRST_FRAME.search(html)
+    if m is None:
+        raise ValueError("html: no PNG frame 0 found (expected a matplotlib to_jshtml player)")
+    # the player splits the base64 text into lines ending in a JavaScript "\\" continuation
+    return base64.b64decode(re.sub(r"[\\\s]", "", m.group(1)), validate=True)
+
+
+try:  # IPython comes with Jupyter; without it the player is still a plain object
+    from IPython.display import HTML
+except ImportError:  # pragma: no cover - every course environment has IPython
+
+    class HTML:  # type: ignore[no-redef]
+        def __init__(self, data: str):
+            self.data = data
+
+        def _repr_html_(self) -> str:
+            return self.data
+
+
+class JSAnimation(HTML):
+    """An animation player that also shows its first frame where JavaScript is not run.
+
+    Displayed in a notebook or on the HTML site it is the interactive player
+    (``text/html``). Its ``<img>`` shows frame 0 before any script runs, so a reader
+    with JavaScript off sees a still first frame, not an empty box. Builders that
+    cannot run JavaScript (the PDF edition: Sphinx's LaTeX builder prefers
+    ``image/png``) get the same first frame as a PNG image (:meth:`_repr_png_`).
+    """
+
+    def __init__(self, html: str):
+        self.first_frame = first_frame_png(html)
+        src = "data:image/png;base64," + base64.b64encode(self.first_frame).decode("ascii")
+        html = _PLAYER_IMG.sub(lambda m: f'{m.group(1)} src="{src}"', html, count=1)
+        note = (
+            '<noscript><p class="anim-noscript">A still of the first frame: the player '
+            "needs JavaScript to play the animation.</p></noscript>"
+        )
+        super().__init__(html + note)
+
+    def _repr_png_(self) -> bytes:
+        return self.first_frame
+
+
+def to_jshtml(anim, default_mode: str = "loop") -> JSAnimation:
+    r"""Render an animation as a self-contained JavaScript player with a still first frame.
+
+    The frames are embedded in the HTML (PNG, base64), so the player works on the
+    static site without a kernel. The player's image shows frame 0 even without
+    JavaScript, and the returned object also offers frame 0 as ``image/png``, the
+    still that the PDF edition prints. The figure is closed so that the notebook
+    does not also show its last frame as a still image.
+
+    The player holds :math:`n` frames at :math:`1000/\text{interval}` frames per
+    second; ``default_mode`` is what happens after the last frame.
 
     Parameters
     ----------
@@ -209,11 +283,27 @@ def to_jshtml(anim, default_mode: str = "loop"):
 
     Returns
     -------
-    IPython.display.HTML
-    """
-    from IPython.display import HTML
+    JSAnimation
+        An :class:`IPython.display.HTML` (the player, ``.data``) whose
+        ``first_frame`` attribute and ``_repr_png_()`` give frame 0 as PNG bytes.
 
+    References
+    ----------
+    Matplotlib, ``Animation.to_jshtml`` (the player this wraps).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> import rotlib as rl
+    >>> fig, ax = plt.subplots(figsize=(1, 1), dpi=20)
+    >>> (line,) = ax.plot([0, 1], [0, 0])
+    >>> anim = rl.plotting.animate(fig, lambda i: (line.set_ydata([0, i]),), frames=2)
+    >>> player = rl.plotting.to_jshtml(anim)
+    >>> player.first_frame[:8] == b"\x89PNG\r\n\x1a\n"
+    True
+    """
     html = anim.to_jshtml(default_mode=default_mode)
     plt.close(anim._fig)
-    return HTML(html)
-
+    return JSAnimation(html)

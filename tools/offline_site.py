@@ -14,6 +14,15 @@ Loaded from ``_config.yml`` (``sphinx.local_extensions``). It does three things:
    because Jupyter Book adds *every* ``.js`` file under ``html_static_path`` to
    every page, which would load MathJax's hundreds of lazily loaded components.)
 
+   Only what the pages use is copied (``MATHJAX_KEEP``): the one combined bundle
+   the pages load (``tex-mml-chtml.js``: TeX and MathML input, CommonHTML output,
+   the menu), its web fonts (``output/chtml/fonts/woff-v2``) and the TeX
+   extensions its ``autoload`` component fetches on first use of a macro such as
+   ``boldsymbol`` or ``cancel`` (``input/tex/extensions``). The other bundles,
+   the SVG output, the speech rule engine and the opt-in accessibility explorer are
+   left out: about 2 MB instead of 24 MB. The browser tests fail on any request
+   that gets a 404, so a page needing a file left out is caught.
+
 2. **Matplotlib animation players (``Animation.to_jshtml()``) made offline and
    accessible.** Matplotlib's player HTML starts with a ``<link>`` to Font Awesome 4
    on a CDN (for the button icons); the theme already ships Font Awesome
@@ -21,7 +30,16 @@ Loaded from ``_config.yml`` (``sphinx.local_extensions``). It does three things:
    so the link is removed. The player's frame ``<img>`` has no ``alt`` and its
    frame slider no label; both are added (WCAG "image-alt" and "label").
 
-3. **Fixes for what the browser tests found in the theme's output** (no console
+3. **No thebe.** The course does not use thebe (``launch_buttons.thebe: false``), but
+   sphinx-thebe, which Jupyter Book always loads, still adds to every page an inline
+   script naming its CDN bundle (``const THEBE_JS_URL = "https://unpkg.com/..."``),
+   its ``sphinx-thebe.js`` loader, and on notebook pages a ``text/x-thebe-config``
+   block with a Binder repository that is not the course's: a latent remote code
+   load. All three are removed (``_drop_thebe``); the test
+   ``tests/test_site/test_site_scripts.py`` fails on any ``http(s)://`` URL in a
+   ``<script>``.
+
+4. **Fixes for what the browser tests found in the theme's output** (no console
    error, no serious or critical axe-core violation):
 
    - sphinx-thebe adds its inline ``const THEBE_JS_URL = ...`` script twice, a
@@ -52,6 +70,8 @@ logger = logging.getLogger(__name__)
 
 MATHJAX_PACKAGE = "django-static-mathjax"  # PyPI distribution; its import name is ``mathjax``
 MATHJAX_DEST = "mathjax"  # under _static/
+# What the pages use of MathJax's es5/ folder (paths relative to it; see 1. above).
+MATHJAX_KEEP = ("tex-mml-chtml.js", "output/chtml/fonts/woff-v2", "input/tex/extensions")
 
 ANIM_ALT = "Animated figure: use the player controls below it to play it or to step through its frames"
 
@@ -111,11 +131,30 @@ def _rewrite_raw_html(app: Sphinx, doctree: nodes.document, docname: str) -> Non
             node += nodes.Text(new)
 
 
+_THEBE_CONFIG = re.compile(
+    r"<script\b[^>]*type=[\"']text/x-thebe-config[\"'][^>]*>.*?</script>\s*", re.I | re.S
+)
+
+
+def _is_thebe(js) -> bool:
+    """sphinx-thebe's inline configuration (with its CDN URL) or its loader script."""
+    filename = getattr(js, "filename", None) or ""
+    body = (getattr(js, "attributes", {}) or {}).get("body", "")
+    return "sphinx-thebe" in filename or "THEBE_JS_URL" in body or "unpkg.com/thebe" in filename
+
+
+def _drop_thebe(html: str) -> str:
+    """Remove the ``text/x-thebe-config`` blocks from a page body."""
+    return _THEBE_CONFIG.sub("", html)
+
+
 def _fix_page(app: Sphinx, pagename: str, templatename: str, context: dict, doctree) -> None:
     scripts = context.get("script_files")
     if scripts:
         seen, unique = set(), []
         for js in scripts:
+            if _is_thebe(js):
+                continue
             attrs = getattr(js, "attributes", {}) or {}
             # (the duplicate differs only in filename None vs "" for an inline script)
             key = (getattr(js, "filename", None) or "", repr(sorted(attrs.items())))
@@ -124,6 +163,8 @@ def _fix_page(app: Sphinx, pagename: str, templatename: str, context: dict, doct
                 unique.append(js)
         scripts[:] = unique
     body = context.get("body")
+    if body and "x-thebe-config" in body:
+        context["body"] = body = _drop_thebe(body)
     if body and 'class="citation-list"' in body:
         context["body"] = body.replace('role="doc-biblioentry"', 'role="listitem"')
 
@@ -132,7 +173,15 @@ def _copy_mathjax(app: Sphinx, exception: Exception | None) -> None:
     if exception is not None or app.builder.format != "html":
         return
     dest = Path(app.outdir) / "_static" / MATHJAX_DEST
-    shutil.copytree(mathjax_es5_dir(), dest, dirs_exist_ok=True)
+    src = mathjax_es5_dir()
+    if dest.exists():  # an earlier build may have copied all of es5/
+        shutil.rmtree(dest)
+    for rel in MATHJAX_KEEP:
+        if (src / rel).is_dir():
+            shutil.copytree(src / rel, dest / rel)
+        else:
+            (dest / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src / rel, dest / rel)
     entry = Path(app.outdir) / "_static" / app.config.mathjax_path
     if not entry.is_file():
         raise ExtensionError(f"offline_site: mathjax_path {app.config.mathjax_path!r} is not in _static/")

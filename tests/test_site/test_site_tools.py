@@ -93,3 +93,42 @@ def test_mathjax_bundle_is_installed():
     es5 = offline_site.mathjax_es5_dir()
     assert (es5 / "tex-mml-chtml.js").is_file()
     assert (es5 / "output" / "chtml" / "fonts" / "woff-v2").is_dir()
+
+
+def test_to_jshtml_shows_the_first_frame_without_javascript():
+    """rotlib.plotting.to_jshtml: the player's <img> has frame 0 as its src (no-JS readers),
+    and the object offers the same frame as image/png (what the PDF edition prints)."""
+    mpl = pytest.importorskip("matplotlib")
+    mpl.use("Agg")
+    import base64
+    import re
+
+    import matplotlib.pyplot as plt
+    from IPython.core.formatters import DisplayFormatter
+
+    import rotlib as rl
+
+    fig, ax = plt.subplots(figsize=(1, 1), dpi=20)
+    (line,) = ax.plot([0, 1], [0, 0])
+    anim = rl.plotting.animate(fig, lambda i: (line.set_ydata([0, i]),), frames=3)
+    player = rl.plotting.to_jshtml(anim)
+    frame0 = player.first_frame
+    assert frame0.startswith(b"\x89PNG\r\n\x1a\n"), f"first_frame: expected PNG bytes, got {frame0[:8]!r}"
+    img = re.search(r'<img\b[^>]*id="_anim_img[^>]*>', player.data)
+    assert img, "to_jshtml(anim): no player <img> in the HTML"
+    src = re.search(r'src="data:image/png;base64,([^"]+)"', img.group(0))
+    assert src, f"to_jshtml(anim): the player <img> has no still frame src: {img.group(0)[:120]}"
+    assert base64.b64decode(src.group(1)) == frame0, "to_jshtml(anim): <img src> is not frame 0"
+    # frame 0 in the player's own frame list is the same image
+    assert rl.plotting.first_frame_png(player.data) == frame0
+    bundle, _ = DisplayFormatter().format(player)
+    assert {"text/html", "image/png"} <= set(bundle), (
+        f"mime bundle of to_jshtml(anim): expected text/html and image/png, got {sorted(bundle)}"
+    )
+    # offline_site's rewrite still labels a player that has a src
+    out = offline_site.rewrite_player_html(player.data)
+    assert f'<img alt="{offline_site.ANIM_ALT}" id="_anim_img' in out, (
+        "offline_site.rewrite_player_html: the still-frame player got no alt"
+    )
+    with pytest.raises(ValueError, match="html"):
+        rl.plotting.first_frame_png("<p>no player</p>")
