@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: book test lint venv clean student bench accuracy site-test
+.PHONY: book book-term pdf test lint lint-workflows venv clean student bench accuracy site-test
 
 venv: $(STAMP)
 
@@ -28,11 +28,36 @@ student: $(STAMP)
 book: $(STAMP) student
 	$(BIN)/jupyter-book build . -W -n --keep-going
 
+## The term site (_build/term/html): the book with every solution removed, for a
+## running term (tools/term_site.py). Solution cells still run (hidden with the
+## remove-cell tag) and `make book`'s execution cache is reused, so after `make book`
+## this executes no notebook again.
+book-term: $(STAMP) student
+	$(BIN)/python tools/term_site.py --out _build/term/src
+	rm -rf _build/term/_build _build/term/html
+	$(BIN)/jupyter-book build _build/term/src --path-output _build/term -W -n --keep-going
+	mv _build/term/_build/html _build/term/html
+
+## The PDF edition, _build/pdf/<latex targetname in _config.yml>.pdf: Sphinx's LaTeX
+## builder, XeLaTeX through latexmk (Debian: texlive-xetex, latexmk; .ci/run installs
+## them). Reuses the notebook execution cache of `make book`.
+pdf: $(STAMP)
+	rm -rf _build/latex _build/pdf
+	$(BIN)/jupyter-book build . --builder pdflatex -W -n --keep-going
+	mkdir -p _build/pdf
+	cp _build/latex/*.pdf _build/pdf/
+
+## Lint the GitHub Actions workflows (tests/test_workflows.py; actionlint where installed).
+lint-workflows: $(STAMP)
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests/test_workflows.py
+
 ## Run every test: unit, property, oracle and doctests, every notebook (nbmake), and
 ## the built site (tests/test_site: no external asset, internal links and anchors, then
 ## every page in headless Chromium, offline, with axe-core). So it builds the book first
-## (strict, as `make book`; the notebook cache makes a rebuild cheap).
-test: $(STAMP) book
+## (strict, as `make book`; the notebook cache makes a rebuild cheap), the term site
+## and the PDF (their tests: tests/test_site/test_term_site.py, test_pdf.py), and
+## lints the workflows (tests/test_workflows.py).
+test: $(STAMP) book book-term pdf
 	$(BIN)/ruff check rotlib tests tools benchmarks
 	$(BIN)/python -m pytest -n 2 --dist loadgroup tests rotlib notebooks --nbmake --nbmake-timeout=300
 

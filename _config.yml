@@ -6,7 +6,7 @@
 
 title: Four ways to represent rotation
 author: The rotation-course team
-copyright: "2026"
+copyright: "2026 The rotation-course team"
 logo: ""
 
 exclude_patterns:
@@ -65,7 +65,13 @@ html:
   use_edit_page_button: false
   use_multitoc_numbering: true
   home_page_in_navbar: true
-  extra_footer: ""
+  # License notice on every page (LICENSE: MIT for code; LICENSE-content.md: CC BY-SA 4.0
+  # for text and figures). Plain links the reader clicks; nothing is loaded from them.
+  extra_footer: |
+    <p class="license-notice">Text and figures:
+    <a rel="license" href="https://creativecommons.org/licenses/by-sa/4.0/">CC BY-SA 4.0</a>.
+    Code (rotlib, the notebooks' code cells):
+    <a rel="license" href="https://opensource.org/license/mit">MIT License</a>.</p>
   analytics:
     google_analytics_id: ""
   comments:
@@ -79,8 +85,13 @@ launch_buttons:
   jupyterhub_url: ""
   thebe: false
 
+# PDF edition (`make pdf` -> _build/pdf/<targetname>.pdf): Sphinx's LaTeX builder,
+# XeLaTeX through latexmk (Debian packages; .ci/run installs them).
 latex:
   latex_engine: xelatex
+  use_jupyterbook_latex: false
+  latex_documents:
+    targetname: four-ways-to-represent-rotation.tex
 
 #######################################################################################
 # Sphinx
