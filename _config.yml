@@ -89,7 +89,7 @@ launch_buttons:
 # XeLaTeX through latexmk (Debian packages; .ci/run installs them).
 latex:
   latex_engine: xelatex
-  use_jupyterbook_latex: false
+  use_jupyterbook_latex: true   # parts and chapters (tools/pdf_edition.py drops its bbm.sty)
   latex_documents:
     targetname: four-ways-to-represent-rotation.tex
 
@@ -101,6 +101,8 @@ sphinx:
   # and labelled. tests/test_site/ checks that the site makes no third-party request.
   local_extensions:
     offline_site: tools/
+    # the PDF edition with Debian's TeX packages only (see the module docstring)
+    pdf_edition: tools/
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.autosummary
