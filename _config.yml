@@ -121,7 +121,9 @@ sphinx:
     nb_render_markdown_format: myst
     # [site tests] site CSS (accessibility fixes found by axe-core): book/_static/a11y.css
     html_static_path: [book/_static]
-    html_css_files: [a11y.css]
+    # phone (390 px) and print layout, scroll cues, the cheat sheet's printed page:
+    # book/_static/layout.css (tests/test_site/test_site_layout.py)
+    html_css_files: [a11y.css, layout.css]
     # Jupyter Book always loads sphinx.ext.intersphinx; with an empty mapping it
     # never downloads an inventory (the build must work offline).
     intersphinx_mapping: {}

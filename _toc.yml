@@ -16,6 +16,7 @@ parts:
       - file: notebooks/09_numerics
   - caption: Reference
     chapters:
+      - file: book/cheatsheet
       - file: book/conventions
       - file: book/instructors
       - file: book/api

@@ -99,7 +99,7 @@ def browser():
 class PageRun:
     """A page in a fresh browser context that records console errors and blocked requests."""
 
-    def __init__(self, browser, base: str):
+    def __init__(self, browser, base: str, viewport: dict | None = None):
         from urllib.parse import urlsplit
 
         self.base = base
@@ -107,7 +107,7 @@ class PageRun:
         self.blocked: list[str] = []
         self.errors: list[str] = []
         self.failed: list[str] = []
-        self.context = browser.new_context(viewport=VIEWPORT, service_workers="block")
+        self.context = browser.new_context(viewport=viewport or VIEWPORT, service_workers="block")
         self.context.route("**/*", self._route)
         self.page = self.context.new_page()
         self.page.on("console", self._console)
@@ -158,6 +158,24 @@ def page_run(browser, site_server):
         run.close()
 
 
+@pytest.fixture
+def page_run_at(browser, site_server):
+    """A factory: ``page_run_at(width, height=900)`` -> a PageRun with that viewport."""
+    base, _ = site_server
+    runs: list[PageRun] = []
+
+    def make(width: int, height: int = 900) -> PageRun:
+        run = PageRun(browser, base, {"width": width, "height": height})
+        runs.append(run)
+        return run
+
+    try:
+        yield make
+    finally:
+        for run in runs:
+            run.close()
+
+
 def pytest_configure(config):
     # (historic hook: also called for this conftest, which is not an initial one)
     config.stash[_T0] = time.time()
@@ -198,6 +216,15 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
         "axe violations by impact: "
         + (", ".join(f"{k}={impacts.get(k, 0)}" for k in ("critical", "serious", "moderate", "minor")))
     )
+    layout = [r for r in runs if r["kind"] == "layout"]
+    if layout:
+        widths = Counter(r["width"] for r in layout)
+        tr.write_line(
+            "layout: pages checked "
+            + ", ".join(f"at {w} px: {n}" for w, n in sorted(widths.items()))
+            + f"; scroll boxes with overflow: {sum(r.get('scroll_boxes', 0) for r in layout)}"
+            + f"; problems: {sum(len(r.get('problems', [])) for r in layout)}"
+        )
     shots = [r["screenshot"] for r in browse if r.get("screenshot")]
     if shots:
         tr.write_line(f"screenshots: {len(shots)} in {Path(shots[0]).parent}")
