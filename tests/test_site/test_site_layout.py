@@ -33,7 +33,8 @@ LAYOUT_JS = """
 (readable) => {
   const vw = document.documentElement.clientWidth;
   const doc = {scroll: document.documentElement.scrollWidth, body: document.body.scrollWidth, vw};
-  const article = document.querySelector('article.bd-article') || document.querySelector('main') || document.body;
+  const article = document.querySelector('article.bd-article') || document.querySelector('main')
+                  || document.body;
   const scrolls = el => ['auto', 'scroll', 'hidden', 'clip'].includes(getComputedStyle(el).overflowX);
   // the nearest box that scrolls (or clips) sideways around el
   const boxOf = el => { for (let a = el.parentElement; a && a !== document.body; a = a.parentElement)
@@ -114,7 +115,8 @@ def test_layout_at_width(page_run_at, rel, width):
         shown = [f"{f['src']}: {f['shown']} px of {f['natural']} px" for f in m["figures"][:5]]
         problems.append(f"figures shrunk below min(own width, {READABLE_PX} px): {shown}")
     if width >= 1280:
-        wide = [f"{t['name']} ({t['scroll']} px in {t['client']} px)" for t in m["tables"] if t["scroll"] > t["client"] + 1]
+        wide = [f"{t['name']} ({t['scroll']} px in {t['client']} px)" for t in m["tables"]
+                if t["scroll"] > t["client"] + 1]
         if wide:
             problems.append(f"tables that scroll sideways at {width} px: {wide}")
     record(

@@ -31,7 +31,8 @@ def script_urls(html: str) -> list[str]:
             for v in value if isinstance(value, list) else [value]:
                 found += [f"<script {attr}>: {m.group(0)}" for m in URL.finditer(str(v))]
         body = s.string or s.get_text() or ""
-        found += [f"<script> body: ...{body[max(0, m.start() - 40) : m.end() + 20]!r}" for m in URL.finditer(body)]
+        for m in URL.finditer(body):
+            found.append(f"<script> body: ...{body[max(0, m.start() - 40) : m.end() + 20]!r}")
     return found
 
 
