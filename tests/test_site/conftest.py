@@ -110,6 +110,8 @@ class PageRun:
         self.context = browser.new_context(viewport=viewport or VIEWPORT, service_workers="block")
         self.context.route("**/*", self._route)
         self.page = self.context.new_page()
+        # generous: the two cores are shared with notebook and TeX builds
+        self.page.set_default_timeout(90_000)
         self.page.on("console", self._console)
         self.page.on("pageerror", lambda exc: self.errors.append(f"uncaught: {exc}"))
         self.page.on("requestfailed", self._failed)
