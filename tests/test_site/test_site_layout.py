@@ -147,3 +147,31 @@ def test_cheatsheet_prints_on_one_page(page_run, paper):
     assert n == 1, f"{rel} printed on {paper}: expected 1 page, got {n}"
     rows = page.locator(".cheatsheet table tbody tr").count()
     assert rows >= 15, f"{rel}: expected the conversion table (>= 15 rows), got {rows} rows"
+
+
+def animation_pages() -> list[str]:
+    from test_site_browser import expects_animation
+
+    found = [rel for rel in page_params() if isinstance(rel, str) and expects_animation(rel)]
+    return found or [pytest.param(None, id="no-animation-page")]
+
+
+@pytest.mark.parametrize("rel", animation_pages())
+def test_animations_show_their_first_frame_without_javascript(browser, site_server, rel):
+    """With JavaScript off, each animation player's image is frame 0, not an empty box."""
+    require_site(rel)
+    base, _ = site_server
+    context = browser.new_context(java_script_enabled=False, viewport={"width": 390, "height": 900})
+    try:
+        page = context.new_page()
+        page.set_default_timeout(90_000)
+        page.goto(f"{base}/{rel}", wait_until="load")
+        imgs = page.locator("div.animation img")
+        n = imgs.count()
+        assert n > 0, f"{rel}: no animation player in the page's HTML"
+        shown = [imgs.nth(k).evaluate("i => i.complete && i.naturalWidth > 0") for k in range(n)]
+        assert all(shown), f"{rel}: with JavaScript off, animation images shown: {shown}"
+        note = page.locator("noscript").filter(has_text="first frame").count()
+        assert note >= n, f"{rel}: expected a <noscript> note per animation ({n}), got {note}"
+    finally:
+        context.close()
