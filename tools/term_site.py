@@ -41,7 +41,14 @@ sys.path.insert(0, str(ROOT / "tools"))
 from exercises import find_exercises, tags  # noqa: E402  (tools/ is not a package)
 
 # Everything the book build reads besides the notebooks (paths relative to ROOT).
-COPY = ["_toc.yml", "book", "tools/offline_site.py", "tools/pdf_edition.py", "tools/exercises.py", "tools/term_site.py"]
+COPY = [
+    "_toc.yml",
+    "book",
+    "tools/offline_site.py",
+    "tools/pdf_edition.py",
+    "tools/exercises.py",
+    "tools/term_site.py",
+]
 SOLUTION_FENCES = ("{solution-start}", "{solution-end}")
 
 
