@@ -171,7 +171,8 @@ def test_animations_show_their_first_frame_without_javascript(browser, site_serv
         assert n > 0, f"{rel}: no animation player in the page's HTML"
         shown = [imgs.nth(k).evaluate("i => i.complete && i.naturalWidth > 0") for k in range(n)]
         assert all(shown), f"{rel}: with JavaScript off, animation images shown: {shown}"
-        note = page.locator("noscript").filter(has_text="first frame").count()
+        # with scripting off, <noscript> content is parsed as elements
+        note = page.locator("noscript p.anim-noscript, p.anim-noscript").count()
         assert note >= n, f"{rel}: expected a <noscript> note per animation ({n}), got {note}"
     finally:
         context.close()
