@@ -247,7 +247,7 @@ class JSAnimation(HTML):
     (``text/html``). Its ``<img>`` shows frame 0 before any script runs, so a reader
     with JavaScript off sees a still first frame, not an empty box. Builders that
     cannot run JavaScript (the PDF edition: Sphinx's LaTeX builder prefers
-    ``image/png``) get the same first frame as a PNG image (:meth:`_repr_png_`).
+    ``image/png``) get the same first frame as a PNG image (``_repr_png_()``).
     """
 
     def __init__(self, html: str):
@@ -285,7 +285,7 @@ def to_jshtml(anim, default_mode: str = "loop") -> JSAnimation:
     -------
     JSAnimation
         An :class:`IPython.display.HTML` (the player, ``.data``) whose
-        ``first_frame`` attribute and ``_repr_png_()`` give frame 0 as PNG bytes.
+        ``first_frame`` attribute and ``_repr_png_()`` method give frame 0 as PNG bytes.
 
     References
     ----------
