@@ -6,7 +6,7 @@
 
 title: Four ways to represent rotation
 author: The rotation-course team
-copyright: "2026"
+copyright: "2026 The rotation-course team"
 logo: ""
 
 exclude_patterns:
@@ -70,7 +70,13 @@ html:
   use_edit_page_button: false
   use_multitoc_numbering: true
   home_page_in_navbar: true
-  extra_footer: ""
+  # License notice on every page (LICENSE: MIT for code; LICENSE-content.md: CC BY-SA 4.0
+  # for text and figures). Plain links the reader clicks; nothing is loaded from them.
+  extra_footer: |
+    <p class="license-notice">Text and figures:
+    <a rel="license" href="https://creativecommons.org/licenses/by-sa/4.0/">CC BY-SA 4.0</a>.
+    Code (rotlib, the notebooks' code cells):
+    <a rel="license" href="https://opensource.org/license/mit">MIT License</a>.</p>
   analytics:
     google_analytics_id: ""
   comments:
@@ -87,8 +93,13 @@ launch_buttons:
   jupyterhub_url: ""
   thebe: false
 
+# PDF edition (`make pdf` -> _build/pdf/<targetname>.pdf): Sphinx's LaTeX builder,
+# XeLaTeX through latexmk (Debian packages; .ci/run installs them).
 latex:
   latex_engine: xelatex
+  use_jupyterbook_latex: true   # parts and chapters (tools/pdf_edition.py drops its bbm.sty)
+  latex_documents:
+    targetname: four-ways-to-represent-rotation.tex
 
 #######################################################################################
 # Sphinx
@@ -104,6 +115,8 @@ sphinx:
     # interactive explorer's script only on the page that embeds it
     explorers_site: tools/
     student_site: tools/
+    # the PDF edition with Debian's TeX packages only (see the module docstring)
+    pdf_edition: tools/
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.autosummary
@@ -122,7 +135,9 @@ sphinx:
     nb_render_markdown_format: myst
     # [site tests] site CSS (accessibility fixes found by axe-core): book/_static/a11y.css
     html_static_path: [book/_static]
-    html_css_files: [a11y.css]
+    # phone (390 px) and print layout, scroll cues, the cheat sheet's printed page:
+    # book/_static/layout.css (tests/test_site/test_site_layout.py)
+    html_css_files: [a11y.css, layout.css]
     # Jupyter Book always loads sphinx.ext.intersphinx; with an empty mapping it
     # never downloads an inventory (the build must work offline).
     intersphinx_mapping: {}

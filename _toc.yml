@@ -22,6 +22,7 @@ parts:
       - file: notebooks/11_averaging
   - caption: Reference
     chapters:
+      - file: book/cheatsheet
       - file: book/conventions
       - file: book/instructors
       - file: book/api
