@@ -54,7 +54,7 @@ grade:
 ## running term (tools/term_site.py). Solution cells still run (hidden with the
 ## remove-cell tag) and `make book`'s execution cache is reused, so after `make book`
 ## this executes no notebook again.
-book-term: $(STAMP) student
+book-term: $(STAMP) student wheel
 	$(BIN)/python tools/term_site.py --out _build/term/src
 	rm -rf _build/term/_build _build/term/html
 	$(BIN)/jupyter-book build _build/term/src --path-output _build/term -W -n --keep-going

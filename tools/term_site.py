@@ -46,6 +46,9 @@ COPY = [
     "book",
     "tools/offline_site.py",
     "tools/pdf_edition.py",
+    "tools/student_site.py",
+    "tools/explorers_site.py",
+    "requirements-student.txt",
     "tools/exercises.py",
     "tools/term_site.py",
 ]
@@ -114,6 +117,8 @@ def write_sources(out: Path) -> list[Path]:
     # the chapters link their student notebooks (no solutions) from _build/student
     (out / "_build").mkdir()
     (out / "_build" / "student").symlink_to(ROOT / "_build" / "student", target_is_directory=True)
+    # and serve rotlib's wheel for the student recipe (tools/student_site.py)
+    (out / "_build" / "wheel").symlink_to(ROOT / "_build" / "wheel", target_is_directory=True)
     written = []
     (out / "notebooks").mkdir()
     for path in sorted((ROOT / "notebooks").glob("*.ipynb")):

@@ -40,9 +40,9 @@ jobs:
     env:
       SITE: ${{ inputs.site || 'course' }}
     steps:
-      - uses: actions/checkout@v4
+      - uses: actions/checkout@v5
 
-      - uses: actions/setup-python@v5
+      - uses: actions/setup-python@v6
         with:
           python-version: "3.11"
 
@@ -94,7 +94,7 @@ jobs:
               commit --quiet -m "Student notebooks built from ${SOURCE_URL} at ${GITHUB_SHA}"
           git push origin HEAD:refs/heads/student-notebooks
 
-      - uses: actions/configure-pages@v5
+      - uses: actions/configure-pages@v6
 
       - uses: actions/upload-pages-artifact@v3
         with:
@@ -112,4 +112,4 @@ jobs:
       url: ${{ steps.deployment.outputs.page_url }}
     steps:
       - id: deployment
-        uses: actions/deploy-pages@v4
+        uses: actions/deploy-pages@v5

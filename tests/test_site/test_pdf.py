@@ -45,6 +45,8 @@ WORKED_EXAMPLES = {
     "07_quaternions": "angle 2 acos(q0) = 120.00°",  # slide 25
     "08_interpolation": "slerp(q1, q1, t) finite and constant: True",  # slide 26
     "09_numerics": "theta = pi: 4.0e-01",  # slide 13: the skew axis at pi
+    "10_kinematics": "first-order + renormalize : error 129.32°",  # gyro integration, large steps
+    "11_averaging": "det of U V^T without the correction: -1",  # Kabsch's reflection case
 }
 
 RAW_TEX = re.compile(r"\\[A-Za-z]{2,}|\\begin\{|(?<![\w$])\$[^$\s][^$\n]{0,80}?(?<!\s)\$(?![\w$])|[_^]\{")
