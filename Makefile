@@ -30,9 +30,18 @@ wheel: $(STAMP)
 	rm -rf _build/wheel
 	$(BIN)/python -m pip wheel --quiet --no-deps --no-build-isolation -w _build/wheel .
 
+## The notebook execution cache (_build/.jupyter_cache) is keyed on the notebooks' code
+## only, but their outputs depend on rotlib too: a change to rotlib clears the cache and
+## the doctrees, so the next build re-executes the chapters instead of serving stale output.
+ROTLIB_SOURCES := $(shell find rotlib -name '*.py')
+_build/.rotlib-outputs: $(ROTLIB_SOURCES)
+	rm -rf _build/.jupyter_cache _build/.doctrees _build/jupyter_execute _build/term/_build
+	mkdir -p _build
+	touch $@
+
 ## Build the site into _build/html, strictly: any warning or cell error fails.
 ## The site's notebook downloads and launch buttons give the student notebooks.
-book: $(STAMP) student wheel
+book: $(STAMP) student wheel _build/.rotlib-outputs
 	$(BIN)/jupyter-book build . -W -n --keep-going
 
 ## The student notebooks in JupyterLab (installs requirements-student.txt into .venv
@@ -54,7 +63,7 @@ grade:
 ## running term (tools/term_site.py). Solution cells still run (hidden with the
 ## remove-cell tag) and `make book`'s execution cache is reused, so after `make book`
 ## this executes no notebook again.
-book-term: $(STAMP) student wheel
+book-term: $(STAMP) student wheel _build/.rotlib-outputs
 	$(BIN)/python tools/term_site.py --out _build/term/src
 	rm -rf _build/term/_build _build/term/html
 	$(BIN)/jupyter-book build _build/term/src --path-output _build/term -W -n --keep-going
@@ -63,7 +72,7 @@ book-term: $(STAMP) student wheel
 ## The PDF edition, _build/pdf/<latex targetname in _config.yml>.pdf: Sphinx's LaTeX
 ## builder, XeLaTeX through latexmk (Debian: texlive-xetex, latexmk; .ci/run installs
 ## them). Reuses the notebook execution cache of `make book`.
-pdf: $(STAMP)
+pdf: $(STAMP) _build/.rotlib-outputs
 	rm -rf _build/latex _build/pdf
 	$(BIN)/jupyter-book build . --builder pdflatex -W -n --keep-going
 	mkdir -p _build/pdf

@@ -34,8 +34,9 @@
   // rotlib.euler: a pair of quaternion components smaller than this, relative to
   // the other pair, counts as zero (gimbal lock exactly, up to rounding).
   var LOCK_TOL = 5e-16;
-  // rotlib: a float64 matrix is accepted as a rotation if max |R^T R - I| <= 1e-6.
-  var ROTATION_ATOL = 1e-6;
+  // rotlib's rule for float64 (book/conventions.md, "What counts as a rotation matrix"):
+  // a matrix is a rotation if max |R^T R - I| <= max(1e-9, 8 eps) = 1e-9 and det R > 0.
+  var ROTATION_ATOL = 1e-9;
 
   // ---------------------------------------------------------------- validation
   function fail(Kind, fn, msg) { throw new Kind("rotlibjs." + fn + ": " + msg); }
@@ -86,7 +87,7 @@
     }
     var det = r[0] * (r[4] * r[8] - r[5] * r[7]) - r[1] * (r[3] * r[8] - r[5] * r[6]) +
       r[2] * (r[3] * r[7] - r[4] * r[6]);
-    if (det < 0) fail(RangeError, fn, name + " has determinant -1: a reflection, not a rotation");
+    if (!(det > 0)) fail(RangeError, fn, name + " has determinant -1: a reflection, not a rotation");
     return r;
   }
 

@@ -321,7 +321,9 @@ def test_explorer_scripts_only_where_used():
 
     from sitekit import SITE_DIR, content_pages
 
-    pages = content_pages()
+    # downloads/index.html is the plain listing of rotlib's wheel (tools/student_site.py),
+    # not a Sphinx page: it loads no script at all
+    pages = [p for p in content_pages() if not p.startswith("downloads/")]
     if not pages:
         require_site(None)
     container = re.compile(r'class="rotlib-explorer" data-explorer="([a-z]+)"')

@@ -122,7 +122,7 @@ def matrices(rng):
         rl.so3.random(400, rng=rng),
         rl.axis_angle.to_matrix(k, th),
         cube_rotations(),
-        rl.so3.random(50, rng=rng) + 1e-9 * rng.normal(size=(50, 3, 3)),
+        rl.so3.random(50, rng=rng) + 1e-10 * rng.normal(size=(50, 3, 3)),  # within the 1e-9 rule
         np.array([np.diag([1.0, -1, -1]), np.diag([-1.0, 1, -1]), np.diag([-1.0, -1, 1]), np.eye(3)]),
     ]
     return np.concatenate(R)
@@ -217,7 +217,7 @@ def test_matrix_to_euler(js):
     back = np.array(js("eulerToMatrix", [[a.tolist(), s] for a, (_, s) in zip(got, calls, strict=True)]))
     R_in = np.array([R for R, _ in calls])
     py_back = np.array([rl.euler.to_matrix(a, s) for a, (_, s) in zip(want, calls, strict=True)])
-    # (some inputs are rotations perturbed by 1e-9: measured against rotlib's own round trip)
+    # (some inputs are rotations perturbed by 1e-10: measured against rotlib's own round trip)
     repro = np.abs(back - R_in).max(axis=(1, 2)) - np.abs(py_back - R_in).max(axis=(1, 2))
     k = int(np.argmax(repro))
     assert repro[k] <= 1e-14, (
@@ -388,6 +388,8 @@ BAD_CALLS = [
     ("eulerToMatrix", [[0, "1", 0], "ZYX"], "angles[1]"),
     ("matrixToEuler", [[[1, 0, 0], [0, 1, 0], [0, 0, -1]], "ZYX"], "reflection"),
     ("matrixToEuler", [[[2, 0, 0], [0, 1, 0], [0, 0, 1]], "ZYX"], "not orthogonal"),
+    # off SO(3) by 1e-7: rotlib's rule rejects it (1e-9 for float64), so must the twin
+    ("matrixToQuat", [[[1, 1e-7, 0], [0, 1, 0], [0, 0, 1]]], "not orthogonal"),
     ("matrixToQuat", [[[1, 0, 0], [0, 1, 0]]], "R must be"),
     ("log", [[[1, 0, 0], [0, 1, 0], [0, 0, None]]], "R[2][2]"),
     ("quatToMatrix", [[0, 0, 0, 0]], "zero quaternion"),

@@ -105,7 +105,14 @@ def test_term_site_keeps_exercises_and_drops_solution_blocks():
         sol = s.select("div.solution, .tag_solution")
         if sol:
             problems.append(f"{page.name}: {len(sol)} solution block(s) left: {str(sol[0])[:100]}")
-    assert not (site / "_sources").exists(), f"{site}/_sources: the term site copies the source notebooks"
+    # the term site keeps no copy of the sources; the only notebooks under _sources/ are the
+    # student versions that tools/student_site.py puts behind the toolbar's download button
+    for path in (site / "_sources").rglob("*") if (site / "_sources").exists() else []:
+        if path.is_file():
+            is_student = path.suffix == ".ipynb" and json.loads(path.read_text(encoding="utf-8")).get(
+                "metadata", {}).get("rotlib_student_version") is True
+            if not is_student:
+                problems.append(f"{path.relative_to(site)}: a source copy (not a student notebook)")
     assert not problems, "term site:\n  " + "\n  ".join(problems)
 
 
