@@ -50,7 +50,7 @@ def norm(v: F64) -> F64:
     """Euclidean norm over the last axis, without underflow or overflow."""
     n = np.asarray(np.sqrt(np.einsum("...i,...i->...", v, v)))
     bad = ~((n >= TINY) & (n <= HUGE))
-    if bad.any():
+    if np.count_nonzero(bad):
         vs, e = _pow2_scaled(v[bad])
         with np.errstate(over="ignore"):  # a norm above the float limit is inf
             n[bad] = np.ldexp(np.sqrt(np.einsum("ij,ij->i", vs, vs)), e)
@@ -65,10 +65,9 @@ def unit_rows(v: F64) -> tuple[F64, F64]:
     divided by the norm of the scaled row, so the result is a unit vector to
     rounding (dividing by a subnormal norm would not be).
     """
-    n2 = np.einsum("...i,...i->...", v, v)
-    n = np.asarray(np.sqrt(n2))
+    n = np.asarray(np.sqrt(np.einsum("...i,...i->...", v, v)))
     bad = ~((n >= TINY) & (n <= HUGE))
-    if not bad.any():
+    if not np.count_nonzero(bad):
         return v / n[..., None], n
     out = np.divide(v, n[..., None], out=np.zeros(v.shape), where=~bad[..., None])
     vs, e = _pow2_scaled(v[bad])
@@ -163,17 +162,35 @@ def half_sincos(angle: F64) -> tuple[F64, F64]:
     An angle equal to ``k * (pi / 2)`` in float64 (|k| <= 8) is taken as the
     exact quarter turn it names: its half-angle cosine and sine come from a
     table, so that the matrices built from them have exact zeros and ones.
+    The test costs three elementwise passes and a count; the table lookup
+    runs only where it finds a quarter turn.
     """
-    h = 0.5 * angle
-    c, s = np.asarray(np.cos(h)), np.asarray(np.sin(h))
-    k = np.rint(angle * (1.0 / HALF_PI))
-    exact = k * HALF_PI == angle
-    if exact.any():
-        exact &= np.abs(k) <= _QUARTERS
-        i = k[exact].astype(np.int64) % 8
+    if angle.ndim == 0:
+        c0, s0 = half_sincos(angle.reshape(1))
+        return c0.reshape(()), s0.reshape(())
+    h = np.multiply(angle, 0.5)
+    c, s = np.cos(h), np.sin(h)
+    exact = _quarter_turns(angle, h)
+    if exact is not None:
+        i = np.rint(angle[exact] * (1.0 / HALF_PI)).astype(np.int64) % 8
         c[exact] = _HALF_COS_A[i]
         s[exact] = _HALF_SIN_A[i]
-    return c, s
+    return np.asarray(c), np.asarray(s)
+
+
+def _quarter_turns(angle: F64, buf: F64) -> NDArray[np.bool_] | None:
+    """Mask of the angles equal to ``k * (pi / 2)`` (|k| <= 8) in float64, or None if there are none.
+
+    ``buf`` (same shape, free to overwrite) saves an allocation.
+    """
+    k = np.multiply(angle, 1.0 / HALF_PI, out=buf)
+    np.rint(k, out=k)
+    k *= HALF_PI
+    exact = k == angle
+    if not np.count_nonzero(exact):
+        return None
+    exact &= np.abs(angle) <= _QUARTERS * HALF_PI  # |k| <= 8 (the product is exact)
+    return exact
 
 
 def half_sincos_float(angle: float) -> tuple[float, float]:
@@ -187,11 +204,13 @@ def half_sincos_float(angle: float) -> tuple[float, float]:
 
 def sincos(angle: F64) -> tuple[F64, F64]:
     """``(cos(angle), sin(angle))`` with exact 0 and +-1 at float multiples of pi/2."""
-    c, s = np.asarray(np.cos(angle)), np.asarray(np.sin(angle))
-    k = np.rint(angle * (1.0 / HALF_PI))
-    exact = (k * HALF_PI == angle) & (np.abs(k) <= _QUARTERS)
-    if exact.any():
-        i = (k[exact].astype(np.int64) % 4) * 2
+    if angle.ndim == 0:
+        c0, s0 = sincos(angle.reshape(1))
+        return c0.reshape(()), s0.reshape(())
+    c, s = np.cos(angle), np.sin(angle)
+    exact = _quarter_turns(angle, np.empty(angle.shape))
+    if exact is not None:
+        i = (np.rint(angle[exact] * (1.0 / HALF_PI)).astype(np.int64) % 4) * 2
         c[exact] = _HALF_COS_A[i]
         s[exact] = _HALF_SIN_A[i]
-    return c, s
+    return np.asarray(c), np.asarray(s)
