@@ -89,14 +89,6 @@ def to_matrix_one(q: list[float]) -> list[float]:
     ]
 
 
-# M[i, j] = c_i * (s c_{j+1}) for the rows c = (w, x, y, z), flattened to 12 rows:
-# 0 wx 1 wy 2 wz 3 xx 4 xy 5 xz 6 yx 7 yy 8 yz 9 zx 10 zy 11 zz.
-# Entry k of R (row-major) is M[_A[k]] + _SIGN[k] * M[_B[k]], then 1 - that on the diagonal.
-_A = np.array([7, 4, 5, 4, 3, 8, 5, 8, 3])
-_B = np.array([11, 2, 1, 2, 11, 0, 1, 0, 7])
-_SIGN = np.array([1.0, -1.0, 1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0])[:, None]
-
-
 def to_matrix(q: F64, out: F64 | None = None) -> F64:
     """:func:`to_matrix_one` on arrays: (..., 4) non-zero quaternions of moderate scale."""
     n = q.size // 4
@@ -106,27 +98,75 @@ def to_matrix(q: F64, out: F64 | None = None) -> F64:
     return out
 
 
+# Few rows: fewer NumPy calls. With c = (w, x, y, z, -w), M[i, j] = c_i * (s c_{j+1})
+# flattened to 15 rows (0 wx 1 wy 2 wz 3 xx 4 xy 5 xz 6 yx 7 yy 8 yz 9 zx 10 zy 11 zz
+# 12 -wx 13 -wy 14 -wz), entry k of R (row-major) is M[_A[k]] + M[_B[k]] (1 - that on
+# the diagonal): the sign of a - b sits in the gathered -w row, since a + (-b) is a - b.
+_A = np.array([7, 4, 5, 4, 3, 8, 5, 8, 3])
+_B = np.array([11, 14, 1, 2, 11, 12, 13, 0, 7])
+_AB = np.concatenate([_A, _B])
+_FEW = 512
+"""Up to this many rows :func:`matrix_rows` gathers (fewer calls); above, it computes row by row."""
+
+
 def matrix_rows(c: F64, out: F64) -> F64:
     """:func:`to_matrix_one` on component rows: ``c`` is (4, n) (rows w, x, y, z), ``out`` (n, 9).
 
-    The same arithmetic in the same order as :func:`to_matrix_one`, in a
-    dozen NumPy calls on whole rows; the nine entries reach ``out`` in one
-    transposed write.
+    Up to :data:`_FEW` rows, a dozen NumPy calls with one gather; above, the
+    row-by-row form below, which moves less memory.
+
+    The same arithmetic in the same order as :func:`to_matrix_one`, on whole
+    contiguous rows (the fast layout for NumPy): the nine products, then the
+    nine entries as rows of one buffer, which reaches ``out`` in one
+    transposed copy (writing each entry into its strided column of ``out``
+    costs more than that copy).
     """
+    n = c.shape[1]
+    if n <= _FEW:
+        return _matrix_rows_few(c, out)
     c = np.ascontiguousarray(c)
-    sq = c * c
-    n2 = sq[0] + sq[1]
-    n2 += sq[2] + sq[3]
-    s = np.divide(2.0, n2, out=n2)
-    M = c[:, None, :] * (c[1:] * s)[None, :, :]  # (4, 3, n): c_i * (s c_j)
-    Mf = M.reshape(12, -1)
-    T = Mf[_A]
-    U = Mf[_B]
-    U *= _SIGN
-    T += U
-    d = T[0::4]
+    buf = np.empty((19, n))
+    t, p = buf[:9], buf[9:]  # t: the entries, row-major; p: scratch
+    sq = np.multiply(c, c, out=p[:4])
+    s = np.add(sq[0], sq[1], out=p[4])
+    s += np.add(sq[2], sq[3], out=p[5])
+    np.divide(2.0, s, out=s)
+    cs = np.multiply(c[1:], s, out=p[1:4])  # x s, y s, z s
+    wv = np.multiply(c[0], cs, out=p[4:7])  # wx, wy, wz
+    d = np.multiply(c[1:], cs, out=p[7:10])  # xx, yy, zz
+    xy = np.multiply(c[1], cs[1], out=p[0])
+    np.subtract(xy, wv[2], out=t[1])
+    np.add(xy, wv[2], out=t[3])
+    xz = np.multiply(c[1], cs[2], out=p[0])
+    np.add(xz, wv[1], out=t[2])
+    np.subtract(xz, wv[1], out=t[6])
+    yz = np.multiply(c[2], cs[2], out=p[0])
+    np.subtract(yz, wv[0], out=t[5])
+    np.add(yz, wv[0], out=t[7])
+    diag = t[0::4]
+    np.add(d[1], d[2], out=diag[0])
+    np.add(d[0], d[2], out=diag[1])
+    np.add(d[0], d[1], out=diag[2])
+    np.subtract(1.0, diag, out=diag)
+    out.T[...] = t
+    return out
+
+
+def _matrix_rows_few(c: F64, out: F64) -> F64:
+    n = c.shape[1]
+    ce = np.empty((5, n))
+    ce[:4] = c
+    np.negative(c[0], out=ce[4])
+    sq = ce[:4] * ce[:4]
+    s = sq[0] + sq[1]
+    s += sq[2] + sq[3]
+    np.divide(2.0, s, out=s)
+    M = ce[:, None, :] * (ce[1:4] * s)[None, :, :]  # (5, 3, n): c_i * (s c_j)
+    T = M.reshape(15, n)[_AB]
+    t = np.add(T[:9], T[9:], out=T[:9])
+    d = t[0::4]
     np.subtract(1.0, d, out=d)
-    out.T[...] = T
+    out.T[...] = t
     return out
 
 
