@@ -7,9 +7,12 @@ quaternion of (axis, angle).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
+from .. import _numerics
 from . import quaternion as _q
 
 F64 = NDArray[np.float64]
@@ -41,7 +44,22 @@ def to_matrix_one(k: list[float], theta: float) -> list[float]:
 
 
 def to_matrix(k: F64, theta: F64, out: F64 | None = None) -> F64:
-    return _q.to_matrix(_q.from_axis_angle(k, theta), out)
+    """The quaternion of (axis, angle) built as component rows, straight into the matrix kernel.
+
+    The same products as ``_q.to_matrix(_q.from_axis_angle(k, theta))``,
+    without writing the quaternions as (n, 4) rows and reading them back.
+    """
+    ku, _ = _numerics.unit_rows(k)
+    c, s = _numerics.half_sincos(theta)
+    batch = np.broadcast_shapes(ku.shape[:-1], c.shape)
+    n = math.prod(batch)
+    if out is None:
+        out = np.empty(batch + (3, 3))
+    Q = np.empty((4, n))
+    Q[0].reshape(batch)[...] = c
+    np.multiply(np.moveaxis(np.broadcast_to(ku, batch + (3,)), -1, 0), s, out=Q[1:].reshape((3,) + batch))
+    _q.matrix_rows(Q, out.reshape(n, 9))
+    return out
 
 
 def from_matrix_one(r: list[float]) -> tuple[list[float], float]:

@@ -367,14 +367,16 @@ def rotvec_rows(c: F64) -> F64:
     Q = np.empty((4, c.shape[1]))
     if theta.size == 0:
         return Q
-    extreme = theta.min() < _numerics.TINY or theta.max() > _numerics.HUGE
+    extreme = not (np.minimum.reduce(theta) >= _numerics.TINY and np.maximum.reduce(theta) <= _numerics.HUGE)
     if extreme:
         bad = ~((theta >= _numerics.TINY) & (theta <= _numerics.HUGE))
         theta[bad] = 0.0  # placeholders, recomputed below
     cw, s = _numerics.half_sincos(theta)
     Q[0] = cw
-    h = np.full(theta.shape, 0.5)
-    np.divide(s, theta, out=h, where=theta > 0)
+    if extreme:  # sin(theta / 2) / theta is 1/2 at the placeholders
+        h = np.divide(s, theta, out=np.full(theta.shape, 0.5), where=theta > 0)
+    else:  # every theta >= TINY: a plain quotient
+        h = np.divide(s, theta, out=s)
     np.multiply(c, h, out=Q[1:])
     if extreme:
         k, th = _numerics.unit_rows(np.ascontiguousarray(c[:, bad].T))
