@@ -32,13 +32,15 @@ def _describe(tail: tuple[int, ...]) -> str:
     return "(" + ", ".join(["..."] + [str(n) for n in tail]) + ")"
 
 
-def as_array(x: ArrayLike, name: str, tail: tuple[int, ...] = ()) -> F64:
+def as_array(x: ArrayLike, name: str, tail: tuple[int, ...] = (), finite: bool = True) -> F64:
     """Return ``x`` as a float64 array whose trailing dimensions are ``tail``.
 
     Raises :class:`ValueError` naming ``name`` if ``x`` is ragged, not real
     numeric, too large for float64, has the wrong trailing shape, or contains
     NaN or infinity. The input is never modified; the result may share memory
-    with it, so callers must not write into it.
+    with it, so callers must not write into it. ``finite=False`` leaves the
+    finiteness test to the caller (:func:`require_finite`), for a caller
+    whose own pass over the data proves it.
     """
     if isinstance(x, np.ndarray):
         arr = x
@@ -68,14 +70,19 @@ def as_array(x: ArrayLike, name: str, tail: tuple[int, ...] = ()) -> F64:
         n = len(tail)
         if arr.ndim < n or arr.shape[arr.ndim - n :] != tail:
             raise ValueError(f"{name} must have shape {_describe(tail)}, got shape {arr.shape}")
+    return require_finite(arr, name) if finite else arr
+
+
+def require_finite(arr: F64, name: str) -> F64:
+    """Raise unless every entry of the float64 array ``arr`` is finite; return it."""
     if arr.size < 4096:
-        finite = bool(np.isfinite(arr).all())
+        ok = np.count_nonzero(np.isfinite(arr)) == arr.size
     else:
         # One reduction: a finite sum proves every entry finite. A non-finite sum
         # means a NaN or inf entry, or an overflowing sum; the exact test decides.
         with np.errstate(over="ignore", invalid="ignore"):
-            finite = math.isfinite(arr.sum()) or bool(np.isfinite(arr).all())
-    if not finite:
+            ok = math.isfinite(arr.sum()) or bool(np.isfinite(arr).all())
+    if not ok:
         raise ValueError(f"{name} contains non-finite values (NaN or inf)")
     return arr
 
@@ -237,7 +244,7 @@ def nonzero_quaternion(q: ArrayLike, name: str = "q") -> F64:
     arr = as_array(q, name, (4,))
     if arr.size:
         n2 = np.einsum("...i,...i->...", arr, arr)
-        if not (n2 > 0).all() and not arr.any(axis=-1).all():  # n2 == 0 for subnormal q too
+        if np.count_nonzero(n2) != n2.size and not arr.any(axis=-1).all():  # n2 == 0 for subnormal q too
             raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
     return arr
 
@@ -347,16 +354,19 @@ _Q_LO, _Q_HI = 1e-290, 1e290
 
 
 def moderate_quaternion(q: F64, name: str = "q") -> F64:
-    """Non-zero quaternions whose squared norms neither underflow nor overflow.
+    """Non-zero finite quaternions whose squared norms neither underflow nor overflow.
 
-    Rows outside that range are rescaled exactly by a power of two (the
+    ``q`` need not have been tested for finiteness (``as_array(..., finite=False)``):
+    squared norms in range prove it, and outside that range this raises on
+    NaN or infinity as :func:`as_array` does. Rows outside that range are rescaled exactly by a power of two (the
     rotation is unchanged); a zero quaternion raises.
     """
     if q.size == 0:
-        return q
+        return require_finite(q, name)
     n2 = np.einsum("...i,...i->...", q, q)
-    if n2.min() >= _Q_LO and n2.max() <= _Q_HI:
-        return q
+    if np.minimum.reduce(n2, axis=None) >= _Q_LO and np.maximum.reduce(n2, axis=None) <= _Q_HI:
+        return q  # NaN and inf fail these comparisons: in range means finite too
+    require_finite(q, name)
     u, n = _numerics.unit_rows(q)
     if not (n > 0).all():
         raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
@@ -388,7 +398,7 @@ def axis_angle(axis: ArrayLike, angle: ArrayLike) -> tuple[F64, F64, tuple[int, 
     batch = broadcast_batch(("axis", k, 1), ("angle", theta, 0))
     if k.size:
         n2 = np.einsum("...i,...i->...", k, k)
-        if not (n2 > 0).all():
+        if np.count_nonzero(n2) != n2.size:
             zero = ~k.any(axis=-1)  # exact zeros (n2 also underflows for subnormal axes)
             if (np.broadcast_to(zero, batch) & (theta != 0)).any():
                 raise ValueError("axis is a zero vector while angle is non-zero: no rotation axis")

@@ -448,7 +448,7 @@ def to_matrix(q: ArrayLike) -> F64:
     qf = _validate.floats(q, 4)
     if qf is not None:
         return _validate.matrix(_q.to_matrix_one(_validate.moderate_quaternion_floats(qf)))
-    qa = _validate.moderate_quaternion(_validate.as_quaternion(q, "q"))
+    qa = _validate.moderate_quaternion(_validate.as_array(q, "q", (4,), finite=False), "q")
     return _batch.dispatch(_q.to_matrix_one, _q.to_matrix, [qa], [1], (3, 3))
 
 
