@@ -21,6 +21,8 @@ from typing import Any, cast
 import numpy as np
 from numpy.typing import NDArray
 
+from . import _numerics
+
 F64 = NDArray[np.float64]
 
 SMALL = 4
@@ -125,7 +127,7 @@ def _dispatch(
         if len(arrays) == 1:  # the common case, without NumPy's broadcast machinery
             batch = arrays[0].shape[: arrays[0].ndim - tails[0]]
         else:
-            batch = np.broadcast_shapes(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
+            batch = _numerics.batch_shape(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
     n = math.prod(batch)
     if 0 < n <= SMALL:
         return small(one, arrays, tails, batch, out_tails)
@@ -156,7 +158,7 @@ def arrays_pair(
     out_tails: list[tuple[int, ...]],
 ) -> tuple[F64, F64]:
     """An array kernel with two outputs and no single-rotation form: one call, or blockwise."""
-    batch = np.broadcast_shapes(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
+    batch = _numerics.batch_shape(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
     if math.prod(batch) <= BLOCK:
         return cast("tuple[F64, F64]", many(*arrays))
     return cast("tuple[F64, F64]", blockwise(many, arrays, tails, batch, out_tails))

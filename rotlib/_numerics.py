@@ -35,6 +35,13 @@ _HALF_SIN_A = np.array(_HALF_SIN)
 _QUARTERS = 8  # quarter turns recognised as exact: |angle| <= 8 * (pi / 2)
 
 
+def batch_shape(*shapes: tuple[int, ...]) -> tuple[int, ...]:
+    """``np.broadcast_shapes``, with equal shapes (the common case) returned at once."""
+    if all(s == shapes[0] for s in shapes):
+        return shapes[0]
+    return np.broadcast_shapes(*shapes)
+
+
 # ---------------------------------------------------------------------------
 # Norms and unit vectors
 # ---------------------------------------------------------------------------
@@ -186,7 +193,7 @@ def _quarter_turns(angle: F64, buf: F64) -> NDArray[np.bool_] | None:
     k = np.multiply(angle, 1.0 / HALF_PI, out=buf)
     np.rint(k, out=k)
     k *= HALF_PI
-    exact = k == angle
+    exact: NDArray[np.bool_] = np.equal(k, angle)
     if not np.count_nonzero(exact):
         return None
     exact &= np.abs(angle) <= _QUARTERS * HALF_PI  # |k| <= 8 (the product is exact)

@@ -260,6 +260,8 @@ def unit_quaternion_floats(q: list[float], name: str = "q") -> list[float]:
 def broadcast_batch(*args: tuple[str, F64, int]) -> tuple[int, ...]:
     """The common batch shape of ``(name, array, trailing ndim)`` triples, or a named error."""
     shapes = [a.shape[: a.ndim - t] for _, a, t in args]
+    if all(s == shapes[0] for s in shapes):  # the common case, without NumPy's broadcast machinery
+        return shapes[0]
     try:
         return np.broadcast_shapes(*shapes)
     except ValueError:

@@ -87,7 +87,7 @@ def _angles(angles: ArrayLike, degrees: object) -> F64:
 
 
 def _warn_locked(locked: NDArray[np.bool_], seq: str, what: str) -> None:
-    if locked.any():
+    if np.count_nonzero(locked):
         warnings.warn(
             f"gimbal lock in {int(locked.sum())} of {locked.size} {what}: the "
             f"outer angles of {seq!r} are not unique there, the third angle was set to 0",

@@ -49,10 +49,12 @@ def to_matrix(k: F64, theta: F64, out: F64 | None = None) -> F64:
     The same products as ``_q.to_matrix(_q.from_axis_angle(k, theta))``,
     without writing the quaternions as (n, 4) rows and reading them back.
     """
+    batch = _numerics.batch_shape(k.shape[:-1], theta.shape)
+    n = math.prod(batch)
+    if n <= _q.FEW:  # few rows: the (n, 4) quaternions cost fewer calls than the row layout
+        return _q.to_matrix(_q.from_axis_angle(k, theta), out)
     ku, _ = _numerics.unit_rows(k)
     c, s = _numerics.half_sincos(theta)
-    batch = np.broadcast_shapes(ku.shape[:-1], c.shape)
-    n = math.prod(batch)
     if out is None:
         out = np.empty(batch + (3, 3))
     Q = np.empty((4, n))

@@ -55,12 +55,15 @@ def _wrap_one(x: float) -> float:
 
 
 def _wrap(x: F64) -> F64:
-    """Wrap angles in [-2 pi, 2 pi] to (-pi, pi], leaving those in range untouched.
+    """Wrap angles in [-2 pi, 2 pi] to (-pi, pi] in place, leaving those in range untouched.
 
     A single conditional shift by 2 pi is exact where it matters; the usual
     ``remainder`` formula moves angles near -pi by a few ulps.
     """
-    return np.where(x > np.pi, x - 2.0 * np.pi, np.where(x <= -np.pi, x + 2.0 * np.pi, x))
+    x = np.asarray(x)
+    np.subtract(x, 2.0 * np.pi, out=x, where=x > np.pi)
+    np.add(x, 2.0 * np.pi, out=x, where=x <= -np.pi)
+    return x
 
 
 def _pairs(axes: tuple[int, int, int], intrinsic: bool) -> tuple[int, int, int, bool, int]:
@@ -124,7 +127,7 @@ def from_quaternion(
     lock0 = n_cd <= LOCK_TOL * n_ab  # middle angle 0: only first + third is defined
     lock_pi = n_ab <= LOCK_TOL * n_cd  # middle angle pi: only third - first is defined
     locked = lock0 | lock_pi
-    if locked.any():
+    if np.count_nonzero(locked):
         # The returned third angle is zeroed: that is the extrinsic first
         # angle for an intrinsic sequence, the extrinsic third otherwise.
         if intrinsic:

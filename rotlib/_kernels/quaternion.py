@@ -35,7 +35,7 @@ def multiply_one(p: list[float], q: list[float]) -> list[float]:
 def multiply(p: F64, q: F64, out: F64 | None = None) -> F64:
     pw, px, py, pz = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
     qw, qx, qy, qz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    r = np.empty(np.broadcast_shapes(p.shape, q.shape)) if out is None else out
+    r = np.empty(_numerics.batch_shape(p.shape, q.shape)) if out is None else out
     r[..., 0] = pw * qw - px * qx - py * qy - pz * qz
     r[..., 1] = pw * qx + px * qw + py * qz - pz * qy
     r[..., 2] = pw * qy - px * qz + py * qw + pz * qx
@@ -105,14 +105,14 @@ def to_matrix(q: F64, out: F64 | None = None) -> F64:
 _A = np.array([7, 4, 5, 4, 3, 8, 5, 8, 3])
 _B = np.array([11, 14, 1, 2, 11, 12, 13, 0, 7])
 _AB = np.concatenate([_A, _B])
-_FEW = 512
+FEW = 512
 """Up to this many rows :func:`matrix_rows` gathers (fewer calls); above, it computes row by row."""
 
 
 def matrix_rows(c: F64, out: F64) -> F64:
     """:func:`to_matrix_one` on component rows: ``c`` is (4, n) (rows w, x, y, z), ``out`` (n, 9).
 
-    Up to :data:`_FEW` rows, a dozen NumPy calls with one gather; above, the
+    Up to :data:`FEW` rows, a dozen NumPy calls with one gather; above, the
     row-by-row form below, which moves less memory.
 
     The same arithmetic in the same order as :func:`to_matrix_one`, on whole
@@ -122,7 +122,7 @@ def matrix_rows(c: F64, out: F64) -> F64:
     costs more than that copy).
     """
     n = c.shape[1]
-    if n <= _FEW:
+    if n <= FEW:
         return _matrix_rows_few(c, out)
     c = np.ascontiguousarray(c)
     buf = np.empty((19, n))
@@ -257,7 +257,7 @@ def rotate(q: F64, v: F64, out: F64 | None = None) -> F64:
     tx = 2.0 * (uy * vz - uz * vy)
     ty = 2.0 * (uz * vx - ux * vz)
     tz = 2.0 * (ux * vy - uy * vx)
-    r = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,)) if out is None else out
+    r = np.empty(_numerics.batch_shape(q.shape[:-1], v.shape[:-1]) + (3,)) if out is None else out
     r[..., 0] = vx + w * tx + (uy * tz - uz * ty)
     r[..., 1] = vy + w * ty + (uz * tx - ux * tz)
     r[..., 2] = vz + w * tz + (ux * ty - uy * tx)
@@ -326,7 +326,7 @@ def from_axis_angle(k: F64, theta: F64, out: F64 | None = None) -> F64:
 
 def _from_unit_axis(k: F64, theta: F64, out: F64 | None = None) -> F64:
     c, s = _numerics.half_sincos(theta)
-    q = np.empty(np.broadcast_shapes(k.shape[:-1], theta.shape) + (4,)) if out is None else out
+    q = np.empty(_numerics.batch_shape(k.shape[:-1], theta.shape) + (4,)) if out is None else out
     q[..., 0] = c
     np.multiply(k, s[..., None], out=q[..., 1:])
     return q
