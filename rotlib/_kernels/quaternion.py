@@ -105,6 +105,7 @@ def to_matrix(q: F64, out: F64 | None = None) -> F64:
 _A = np.array([7, 4, 5, 4, 3, 8, 5, 8, 3])
 _B = np.array([11, 14, 1, 2, 11, 12, 13, 0, 7])
 _AB = np.concatenate([_A, _B])
+_AB_ROW, _AB_COL = _AB // 3, _AB % 3
 FEW = 512
 """Up to this many rows :func:`matrix_rows` gathers (fewer calls); above, it computes row by row."""
 
@@ -161,10 +162,11 @@ def _matrix_rows_few(c: F64, out: F64) -> F64:
     s = sq[0] + sq[1]
     s += sq[2] + sq[3]
     np.divide(2.0, s, out=s)
-    M = ce[:, None, :] * (ce[1:4] * s)[None, :, :]  # (5, 3, n): c_i * (s c_j)
-    T = M.reshape(15, n)[_AB]
+    cs = ce[1:4] * s
+    T = ce.take(_AB_ROW, axis=0)  # the 18 products M[_AB] = c_i * (s c_j), gathered
+    T *= cs.take(_AB_COL, axis=0)  # from the factors (cheaper than all 15, then a gather)
     t = np.add(T[:9], T[9:], out=T[:9])
-    d = t[0::4]
+    d = T[0:9:4]
     np.subtract(1.0, d, out=d)
     out.T[...] = t
     return out
