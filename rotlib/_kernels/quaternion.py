@@ -224,9 +224,16 @@ def from_matrix(R: F64, out: F64 | None = None) -> F64:
     np.add(R[..., 2, 0], R[..., 0, 2], out=values[..., 8])
     np.add(R[..., 2, 1], R[..., 1, 2], out=values[..., 9])
     pivot = values[..., :4].argmax(axis=-1)
-    q = np.take_along_axis(values, _K_INDEX[pivot], axis=-1)
+    flat = values.reshape(-1, 10)
+    rows = _K_INDEX[pivot.reshape(-1)]
+    rows += np.arange(0, flat.size, 10)[:, None]  # flat indices of the pivot row of K
+    q = flat.ravel().take(rows).reshape(values.shape[:-1] + (4,))
     q /= np.sqrt(np.einsum("...i,...i->...", q, q))[..., None]
-    res = canonical(q)
+    w = q[..., 0]
+    if np.count_nonzero(w == 0):
+        res = canonical(q)
+    else:  # the sign of w decides alone
+        res = np.where((w < 0)[..., None], 0.0 - q, q)
     if out is not None:
         out[...] = res
         return out
