@@ -116,3 +116,33 @@ def test_errors_in_a_large_batch_name_the_argument(data):
     bad[-1] = 0.0
     with pytest.raises(ValueError, match="q contains a zero quaternion"):
         rl.quaternion.to_matrix(bad)
+
+
+def test_both_matrix_kernels_agree_bit_for_bit():
+    """The few-row and the many-row quaternion -> matrix kernels do the same arithmetic."""
+    from rotlib._kernels import quaternion as kq
+
+    rng = np.random.default_rng(12)
+    n = 3 * kq.FEW
+    q = rng.normal(size=(n, 4)) * rng.choice([1e-100, 1.0, 1e100], size=(n, 1))
+    h = np.sqrt(0.5)
+    q[:6] = [[0.5, 0.5, 0.5, 0.5], [h, 0, 0, h], [0, 0, 0, 1], [h, h, 0, 0], [0.5, -0.5, 0.5, -0.5], [0, h, -h, 0]]
+    many = kq.to_matrix(q)  # above FEW rows: the row-by-row kernel
+    few = np.concatenate([kq.to_matrix(b) for b in np.split(q, 6)])  # FEW / 2 rows each
+    assert np.array_equal(many, few) and np.array_equal(np.signbit(many), np.signbit(few)), (
+        f"kernels differ by {np.abs(many - few).max()}"
+    )
+    # exact quarter and half turns give exact zeros and ones on both
+    assert set(np.unique(many[:6])) <= {-1.0, 0.0, 1.0}, many[:6]
+
+
+def test_matrix_to_quaternion_sign_rule_with_and_without_zero_w():
+    """Canonical sign: w > 0, or w == 0 and the first non-zero component > 0, in any batch."""
+    rng = np.random.default_rng(13)
+    R = rl.quaternion.to_matrix(rng.normal(size=(50, 4)))
+    half = np.array([np.diag([1.0, -1.0, -1.0]), np.diag([-1.0, 1.0, -1.0]), [[0, 1, 0], [1, 0, 0], [0, 0, -1.0]]])
+    for batch in (R, np.concatenate([R, half])):
+        q = rl.quaternion.from_matrix(batch)
+        key = np.where(q[:, 0] != 0, q[:, 0], np.where(q[:, 1] != 0, q[:, 1], np.where(q[:, 2] != 0, q[:, 2], q[:, 3])))
+        assert (key > 0).all(), f"non-canonical sign at index {int(np.argmin(key > 0))}: {q[np.argmin(key > 0)]}"
+        assert max_abs(rl.quaternion.to_matrix(q), batch) < 1e-14, "from_matrix does not invert to_matrix"
