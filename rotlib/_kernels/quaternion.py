@@ -35,7 +35,7 @@ def multiply_one(p: list[float], q: list[float]) -> list[float]:
 def multiply(p: F64, q: F64, out: F64 | None = None) -> F64:
     pw, px, py, pz = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
     qw, qx, qy, qz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    r = np.empty(np.broadcast_shapes(p.shape, q.shape)) if out is None else out
+    r = np.empty(_numerics.batch_shape(p.shape, q.shape)) if out is None else out
     r[..., 0] = pw * qw - px * qx - py * qy - pz * qz
     r[..., 1] = pw * qx + px * qw + py * qz - pz * qy
     r[..., 2] = pw * qy - px * qz + py * qw + pz * qx
@@ -89,14 +89,6 @@ def to_matrix_one(q: list[float]) -> list[float]:
     ]
 
 
-# M[i, j] = c_i * (s c_{j+1}) for the rows c = (w, x, y, z), flattened to 12 rows:
-# 0 wx 1 wy 2 wz 3 xx 4 xy 5 xz 6 yx 7 yy 8 yz 9 zx 10 zy 11 zz.
-# Entry k of R (row-major) is M[_A[k]] + _SIGN[k] * M[_B[k]], then 1 - that on the diagonal.
-_A = np.array([7, 4, 5, 4, 3, 8, 5, 8, 3])
-_B = np.array([11, 2, 1, 2, 11, 0, 1, 0, 7])
-_SIGN = np.array([1.0, -1.0, 1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0])[:, None]
-
-
 def to_matrix(q: F64, out: F64 | None = None) -> F64:
     """:func:`to_matrix_one` on arrays: (..., 4) non-zero quaternions of moderate scale."""
     n = q.size // 4
@@ -106,27 +98,77 @@ def to_matrix(q: F64, out: F64 | None = None) -> F64:
     return out
 
 
+# Few rows: fewer NumPy calls. With c = (w, x, y, z, -w), M[i, j] = c_i * (s c_{j+1})
+# flattened to 15 rows (0 wx 1 wy 2 wz 3 xx 4 xy 5 xz 6 yx 7 yy 8 yz 9 zx 10 zy 11 zz
+# 12 -wx 13 -wy 14 -wz), entry k of R (row-major) is M[_A[k]] + M[_B[k]] (1 - that on
+# the diagonal): the sign of a - b sits in the gathered -w row, since a + (-b) is a - b.
+_A = np.array([7, 4, 5, 4, 3, 8, 5, 8, 3])
+_B = np.array([11, 14, 1, 2, 11, 12, 13, 0, 7])
+_AB = np.concatenate([_A, _B])
+_AB_ROW, _AB_COL = _AB // 3, _AB % 3
+FEW = 512
+"""Up to this many rows :func:`matrix_rows` gathers (fewer calls); above, it computes row by row."""
+
+
 def matrix_rows(c: F64, out: F64) -> F64:
     """:func:`to_matrix_one` on component rows: ``c`` is (4, n) (rows w, x, y, z), ``out`` (n, 9).
 
-    The same arithmetic in the same order as :func:`to_matrix_one`, in a
-    dozen NumPy calls on whole rows; the nine entries reach ``out`` in one
-    transposed write.
+    Up to :data:`FEW` rows, a dozen NumPy calls with one gather; above, the
+    row-by-row form below, which moves less memory.
+
+    The same arithmetic in the same order as :func:`to_matrix_one`, on whole
+    contiguous rows (the fast layout for NumPy): the nine products, then the
+    nine entries as rows of one buffer, which reaches ``out`` in one
+    transposed copy (writing each entry into its strided column of ``out``
+    costs more than that copy).
     """
+    n = c.shape[1]
+    if n <= FEW:
+        return _matrix_rows_few(c, out)
     c = np.ascontiguousarray(c)
-    sq = c * c
-    n2 = sq[0] + sq[1]
-    n2 += sq[2] + sq[3]
-    s = np.divide(2.0, n2, out=n2)
-    M = c[:, None, :] * (c[1:] * s)[None, :, :]  # (4, 3, n): c_i * (s c_j)
-    Mf = M.reshape(12, -1)
-    T = Mf[_A]
-    U = Mf[_B]
-    U *= _SIGN
-    T += U
-    d = T[0::4]
+    buf = np.empty((19, n))
+    t, p = buf[:9], buf[9:]  # t: the entries, row-major; p: scratch
+    sq = np.multiply(c, c, out=p[:4])
+    s = np.add(sq[0], sq[1], out=p[4])
+    s += np.add(sq[2], sq[3], out=p[5])
+    np.divide(2.0, s, out=s)
+    cs = np.multiply(c[1:], s, out=p[1:4])  # x s, y s, z s
+    wv = np.multiply(c[0], cs, out=p[4:7])  # wx, wy, wz
+    d = np.multiply(c[1:], cs, out=p[7:10])  # xx, yy, zz
+    xy = np.multiply(c[1], cs[1], out=p[0])
+    np.subtract(xy, wv[2], out=t[1])
+    np.add(xy, wv[2], out=t[3])
+    xz = np.multiply(c[1], cs[2], out=p[0])
+    np.add(xz, wv[1], out=t[2])
+    np.subtract(xz, wv[1], out=t[6])
+    yz = np.multiply(c[2], cs[2], out=p[0])
+    np.subtract(yz, wv[0], out=t[5])
+    np.add(yz, wv[0], out=t[7])
+    diag = t[0::4]
+    np.add(d[1], d[2], out=diag[0])
+    np.add(d[0], d[2], out=diag[1])
+    np.add(d[0], d[1], out=diag[2])
+    np.subtract(1.0, diag, out=diag)
+    out.T[...] = t
+    return out
+
+
+def _matrix_rows_few(c: F64, out: F64) -> F64:
+    n = c.shape[1]
+    ce = np.empty((5, n))
+    ce[:4] = c
+    np.negative(c[0], out=ce[4])
+    sq = ce[:4] * ce[:4]
+    s = sq[0] + sq[1]
+    s += sq[2] + sq[3]
+    np.divide(2.0, s, out=s)
+    cs = ce[1:4] * s
+    T = ce.take(_AB_ROW, axis=0)  # the 18 products M[_AB] = c_i * (s c_j), gathered
+    T *= cs.take(_AB_COL, axis=0)  # from the factors (cheaper than all 15, then a gather)
+    t = np.add(T[:9], T[9:], out=T[:9])
+    d = T[0:9:4]
     np.subtract(1.0, d, out=d)
-    out.T[...] = T
+    out.T[...] = t
     return out
 
 
@@ -182,9 +224,16 @@ def from_matrix(R: F64, out: F64 | None = None) -> F64:
     np.add(R[..., 2, 0], R[..., 0, 2], out=values[..., 8])
     np.add(R[..., 2, 1], R[..., 1, 2], out=values[..., 9])
     pivot = values[..., :4].argmax(axis=-1)
-    q = np.take_along_axis(values, _K_INDEX[pivot], axis=-1)
+    flat = values.reshape(-1, 10)
+    rows = _K_INDEX[pivot.reshape(-1)]
+    rows += np.arange(0, flat.size, 10)[:, None]  # flat indices of the pivot row of K
+    q = flat.ravel().take(rows).reshape(values.shape[:-1] + (4,))
     q /= np.sqrt(np.einsum("...i,...i->...", q, q))[..., None]
-    res = canonical(q)
+    w = q[..., 0]
+    if np.count_nonzero(w == 0):
+        res = canonical(q)
+    else:  # the sign of w decides alone
+        res = np.where((w < 0)[..., None], 0.0 - q, q)
     if out is not None:
         out[...] = res
         return out
@@ -217,7 +266,7 @@ def rotate(q: F64, v: F64, out: F64 | None = None) -> F64:
     tx = 2.0 * (uy * vz - uz * vy)
     ty = 2.0 * (uz * vx - ux * vz)
     tz = 2.0 * (ux * vy - uy * vx)
-    r = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,)) if out is None else out
+    r = np.empty(_numerics.batch_shape(q.shape[:-1], v.shape[:-1]) + (3,)) if out is None else out
     r[..., 0] = vx + w * tx + (uy * tz - uz * ty)
     r[..., 1] = vy + w * ty + (uz * tx - ux * tz)
     r[..., 2] = vz + w * tz + (ux * ty - uy * tx)
@@ -286,7 +335,7 @@ def from_axis_angle(k: F64, theta: F64, out: F64 | None = None) -> F64:
 
 def _from_unit_axis(k: F64, theta: F64, out: F64 | None = None) -> F64:
     c, s = _numerics.half_sincos(theta)
-    q = np.empty(np.broadcast_shapes(k.shape[:-1], theta.shape) + (4,)) if out is None else out
+    q = np.empty(_numerics.batch_shape(k.shape[:-1], theta.shape) + (4,)) if out is None else out
     q[..., 0] = c
     np.multiply(k, s[..., None], out=q[..., 1:])
     return q
@@ -327,14 +376,16 @@ def rotvec_rows(c: F64) -> F64:
     Q = np.empty((4, c.shape[1]))
     if theta.size == 0:
         return Q
-    extreme = theta.min() < _numerics.TINY or theta.max() > _numerics.HUGE
+    extreme = not (np.minimum.reduce(theta) >= _numerics.TINY and np.maximum.reduce(theta) <= _numerics.HUGE)
     if extreme:
         bad = ~((theta >= _numerics.TINY) & (theta <= _numerics.HUGE))
         theta[bad] = 0.0  # placeholders, recomputed below
     cw, s = _numerics.half_sincos(theta)
     Q[0] = cw
-    h = np.full(theta.shape, 0.5)
-    np.divide(s, theta, out=h, where=theta > 0)
+    if extreme:  # sin(theta / 2) / theta is 1/2 at the placeholders
+        h = np.divide(s, theta, out=np.full(theta.shape, 0.5), where=theta > 0)
+    else:  # every theta >= TINY: a plain quotient
+        h = np.divide(s, theta, out=s)
     np.multiply(c, h, out=Q[1:])
     if extreme:
         k, th = _numerics.unit_rows(np.ascontiguousarray(c[:, bad].T))
