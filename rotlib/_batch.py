@@ -127,7 +127,8 @@ def _dispatch(
         if len(arrays) == 1:  # the common case, without NumPy's broadcast machinery
             batch = arrays[0].shape[: arrays[0].ndim - tails[0]]
         else:
-            batch = _numerics.batch_shape(*(a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True)))
+            heads = (a.shape[: a.ndim - t] for a, t in zip(arrays, tails, strict=True))
+            batch = _numerics.batch_shape(*heads)
     n = math.prod(batch)
     if 0 < n <= SMALL:
         return small(one, arrays, tails, batch, out_tails)

@@ -360,8 +360,8 @@ def moderate_quaternion(q: F64, name: str = "q") -> F64:
 
     ``q`` need not have been tested for finiteness (``as_array(..., finite=False)``):
     squared norms in range prove it, and outside that range this raises on
-    NaN or infinity as :func:`as_array` does. Rows outside that range are rescaled exactly by a power of two (the
-    rotation is unchanged); a zero quaternion raises.
+    NaN or infinity as :func:`as_array` does. Rows outside that range are rescaled
+    exactly by a power of two (the rotation is unchanged); a zero quaternion raises.
     """
     if q.size == 0:
         return require_finite(q, name)

@@ -126,7 +126,8 @@ def test_both_matrix_kernels_agree_bit_for_bit():
     n = 3 * kq.FEW
     q = rng.normal(size=(n, 4)) * rng.choice([1e-100, 1.0, 1e100], size=(n, 1))
     h = np.sqrt(0.5)
-    q[:6] = [[0.5, 0.5, 0.5, 0.5], [h, 0, 0, h], [0, 0, 0, 1], [h, h, 0, 0], [0.5, -0.5, 0.5, -0.5], [0, h, -h, 0]]
+    q[:6] = [[0.5, 0.5, 0.5, 0.5], [h, 0, 0, h], [0, 0, 0, 1],
+             [h, h, 0, 0], [0.5, -0.5, 0.5, -0.5], [0, h, -h, 0]]
     many = kq.to_matrix(q)  # above FEW rows: the row-by-row kernel
     few = np.concatenate([kq.to_matrix(b) for b in np.split(q, 6)])  # FEW / 2 rows each
     assert np.array_equal(many, few) and np.array_equal(np.signbit(many), np.signbit(few)), (
@@ -140,9 +141,12 @@ def test_matrix_to_quaternion_sign_rule_with_and_without_zero_w():
     """Canonical sign: w > 0, or w == 0 and the first non-zero component > 0, in any batch."""
     rng = np.random.default_rng(13)
     R = rl.quaternion.to_matrix(rng.normal(size=(50, 4)))
-    half = np.array([np.diag([1.0, -1.0, -1.0]), np.diag([-1.0, 1.0, -1.0]), [[0, 1, 0], [1, 0, 0], [0, 0, -1.0]]])
+    half = np.array([np.diag([1.0, -1.0, -1.0]), np.diag([-1.0, 1.0, -1.0]),
+                     [[0, 1, 0], [1, 0, 0], [0, 0, -1.0]]])
     for batch in (R, np.concatenate([R, half])):
         q = rl.quaternion.from_matrix(batch)
-        key = np.where(q[:, 0] != 0, q[:, 0], np.where(q[:, 1] != 0, q[:, 1], np.where(q[:, 2] != 0, q[:, 2], q[:, 3])))
-        assert (key > 0).all(), f"non-canonical sign at index {int(np.argmin(key > 0))}: {q[np.argmin(key > 0)]}"
+        first = np.argmax(q != 0, axis=1)  # index of the first non-zero component
+        key = q[np.arange(len(q)), first]
+        bad = int(np.argmin(key > 0))
+        assert (key > 0).all(), f"non-canonical sign at index {bad}: {q[bad]}"
         assert max_abs(rl.quaternion.to_matrix(q), batch) < 1e-14, "from_matrix does not invert to_matrix"
