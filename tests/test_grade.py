@@ -191,6 +191,19 @@ def _check_schema(data):
         assert r["status"] in grade.STATUSES
 
 
+def test_source_notebooks_are_a_gradable_submission():
+    """`make grade SUBMISSION=notebooks` grades the reference solutions: each exercise's
+    solution cell is found by its `:label:` in a source notebook, as in a student one."""
+    for source, found in CHAPTERS.items():
+        nb = ex.read_notebook(source)
+        for e in found:
+            got = grade._student_solution(nb, e)
+            assert got == nb.cells[e.solution].source, (
+                f"{source.name}: Exercise {e.number} ({e.label}): "
+                f"found {got!r:.80} instead of its solution cell"
+            )
+
+
 @pytest.mark.xdist_group("grade-full")
 def test_reference_solutions_get_full_marks(tmp_path):
     nbs = _student_notebooks(tmp_path / "sub")

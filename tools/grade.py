@@ -351,16 +351,30 @@ def run_chapters(jobs: dict[Path, dict[str, list[list[str]]]], timeout: float = 
 
 
 def _student_solution(nb, ex: exlib.Exercise) -> str | None:
-    """The student's solution cell of an exercise: by label in metadata, else below its heading."""
+    """The student's solution cell of an exercise.
+
+    Found by the label in its metadata (student notebooks), else as the first code cell
+    below the exercise's "Exercise N.M" heading (student notebooks whose metadata was
+    lost), else as the first ``solution``-tagged cell below the exercise's ``:label:``
+    (a chapter's source notebook, so an instructor can grade the reference solutions).
+    """
     for cell in nb.cells:
         meta = cell.get("metadata", {}).get("rotlib", {})
         if cell.get("cell_type") == "code" and isinstance(meta, dict) and meta.get("exercise") == ex.label:
             return cell.source
     heading = re.compile(rf"^#+\s*Exercise\s+{re.escape(ex.number)}\b", re.M)
+    label = re.compile(rf"^:label:\s*{re.escape(ex.label)}\s*$", re.M)
     for k, cell in enumerate(nb.cells):
-        if cell.get("cell_type") == "markdown" and heading.search(cell.source):
+        if cell.get("cell_type") != "markdown":
+            continue
+        if heading.search(cell.source):
             for nxt in nb.cells[k + 1 :]:
                 if nxt.get("cell_type") == "code":
+                    return nxt.source
+            return None
+        if label.search(cell.source):
+            for nxt in nb.cells[k + 1 :]:
+                if nxt.get("cell_type") == "code" and "solution" in exlib.tags(nxt):
                     return nxt.source
             return None
     return None
