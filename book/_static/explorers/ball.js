@@ -63,7 +63,6 @@
       var same = V.dot(r, k) >= 0 ? "+k" : "−k";
       s = { k: k, input: input, M: M, r: r, ring: ring };
       X.announce(status, theta > PI ? "Wrapped to the other side of the ball" : "Inside the ball");
-      readout.innerHTML = "";
       var rows = [
         ["input", "Input", X.fmt(angle.get(), 0) + "° about k = (" + k.map(function (x) { return X.fmt(x, 3); }).join(", ") + ")", input],
         ["ball", "Ball coordinates log R (rad)", "(" + r.map(function (x) { return X.fmt(x, 4); }).join(", ") + ")", r],
@@ -71,15 +70,7 @@
         ["wrapped", "Wrapped to the other side of the ball", theta > PI ? "yes: " + X.fmt(angle.get(), 0) + "° = " + X.fmt(angle.get() - 360, 0) + "° about k" : "no", theta > PI],
         ["stretch", "Distortion at |r|: sideways stretch (|r|/2) / sin(|r|/2)", X.fmt(stretch, 3) + "×", stretch],
       ];
-      var dl = el("dl", {});
-      rows.forEach(function (row) {
-        var dd = el("dd", { text: row[2] });
-        dd.dataset.out = row[0];
-        dd.dataset.value = JSON.stringify(row[3]);
-        dl.appendChild(el("dt", { text: row[1] }));
-        dl.appendChild(dd);
-      });
-      readout.appendChild(dl);
+      X.readout(readout, rows);
       ballCv.el.setAttribute("aria-label", "Rotation-vector ball: the point of " + X.fmt(rn / DEG, 1) + "° about " + same);
       loop.invalidate();
     }

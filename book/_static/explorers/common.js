@@ -282,9 +282,26 @@
     });
   }
 
+  // An explorer's readout: a definition list of [key, label, text, value] rows, replacing
+  // what the container held. Each <dd> carries data-out (the key) and data-value (the
+  // value as JSON), which the browser tests read.
+  function readout(container, rows) {
+    var dl = el("dl", {});
+    rows.forEach(function (row) {
+      var dd = el("dd", { text: row[2] });
+      dd.dataset.out = row[0];
+      dd.dataset.value = JSON.stringify(row[3]);
+      dl.appendChild(el("dt", { text: row[1] }));
+      dl.appendChild(dd);
+    });
+    container.innerHTML = "";
+    container.appendChild(dl);
+  }
+
   window.RotExplorers = {
     register: register, el: el, fmt: fmt, sci: sci, slider: slider, select: select, checkbox: checkbox,
     button: button, canvas: canvas, loop: loop, announce: announce, V: V, camera: camera, view: view, clear: clear,
+    readout: readout,
   };
   if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", build);
 })();

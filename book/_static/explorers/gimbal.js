@@ -110,7 +110,6 @@
       state = { M: M, rings: rings, locked: locked || kappa > 1e8, near: near };
       root.classList.toggle("rx-locked", state.locked);
       X.announce(status, state.locked ? "Gimbal lock" : (near ? "Near gimbal lock" : "No gimbal lock"));
-      readout.innerHTML = "";
       var rows = [
         ["input", "Input angles", deg.map(function (d) { return X.fmt(d, 1) + "°"; }).join(", "), deg],
         ["readback", "Read back by matrixToEuler", back.map(function (a) { return X.fmt(a / DEG, 3) + "°"; }).join(", "), back],
@@ -120,15 +119,7 @@
         ["lock", "Gimbal lock", state.locked ? "yes: the outer and inner rings turn about the same axis, one degree of freedom is gone"
           : (near ? "near: small angular velocities need large angle rates" : "no"), state.locked],
       ];
-      var dl = el("dl", {});
-      rows.forEach(function (r) {
-        var dd = el("dd", { text: r[2] });
-        dd.dataset.out = r[0];
-        dd.dataset.value = JSON.stringify(r[3]);
-        dl.appendChild(el("dt", { text: r[1] }));
-        dl.appendChild(dd);
-      });
-      readout.appendChild(dl);
+      X.readout(readout, rows);
       cv.el.setAttribute("aria-label", "Gimbal rig for " + seq + " at " + deg.join("°, ") + "°" +
         (state.locked ? ", in gimbal lock" : ""));
       loop.invalidate();

@@ -127,7 +127,6 @@
       var total = angleBetween(s.R0, s.R1) / DEG;
       var swept = s.speed.slerp.reduce(function (a, v) { return a + v; }, 0) / (n + 1);
       var sp = function (id) { var v = s.speed[id][Math.round(t * n)]; return v; };
-      readout.innerHTML = "";
       var rows = [
         ["dot", "q0 · q1 (canonical quaternions, w ≥ 0)", X.fmt(dot, 4) + (dot < 0 ? (shortest.checked ? ": q1 flipped to −q1, the short way" : ": not flipped, the long way") : ""), dot],
         ["total", "Rotation from start to end / angle SLERP sweeps", X.fmt(total, 1) + "° / " + X.fmt(swept, 1) + "°", [total, swept]],
@@ -137,15 +136,7 @@
         ["from-start", "Angle from the start at t: NLERP, SLERP", X.fmt(angleBetween(s.R0, s.now.nlerp) / DEG, 2) + "°, " + X.fmt(angleBetween(s.R0, s.now.slerp) / DEG, 2) + "°",
           [angleBetween(s.R0, s.now.nlerp) / DEG, angleBetween(s.R0, s.now.slerp) / DEG]],
       ];
-      var dl = el("dl", {});
-      rows.forEach(function (row) {
-        var dd = el("dd", { text: row[2] });
-        dd.dataset.out = row[0];
-        dd.dataset.value = JSON.stringify(row[3]);
-        dl.appendChild(el("dt", { text: row[1] }));
-        dl.appendChild(dd);
-      });
-      readout.appendChild(dl);
+      X.readout(readout, rows);
       loop.invalidate();
     }
 
