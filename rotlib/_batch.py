@@ -31,6 +31,11 @@ SMALL = 4
 BLOCK = 2048
 """Rotations per block of the blockwise path (see :func:`blockwise`)."""
 
+MATRIX_BLOCK = 8192
+"""Block for kernels that write matrices: nine floats out per rotation outweigh their
+temporaries, so blocks four times as long stay within 1.3x the output in memory and
+spend less time in per-call overhead."""
+
 
 def rows(a: F64, t: int, batch: tuple[int, ...]) -> list[list[float]]:
     """The rows of a validated array as Python floats, broadcast to ``batch``."""
@@ -103,6 +108,7 @@ def dispatch(
     tails: Sequence[int],
     out_tails: tuple[int, ...],
     batch: tuple[int, ...] | None = None,
+    block: int | None = None,
 ) -> F64:
     """Run the single-rotation kernel ``one`` or the array kernel ``many`` on validated inputs.
 
@@ -111,7 +117,7 @@ def dispatch(
     of them for several outputs); ``many(*arrays, out=None)`` returns arrays,
     written into ``out`` when it is given.
     """
-    return cast(F64, _dispatch(one, many, arrays, tails, out_tails, batch))
+    return cast(F64, _dispatch(one, many, arrays, tails, out_tails, batch, block=block))
 
 
 def _dispatch(
@@ -122,6 +128,7 @@ def _dispatch(
     out_tails: tuple[int, ...] | list[tuple[int, ...]],
     batch: tuple[int, ...] | None = None,
     out_dtypes: list[type] | None = None,
+    block: int | None = None,
 ) -> Any:
     if batch is None:
         if len(arrays) == 1:  # the common case, without NumPy's broadcast machinery
@@ -132,10 +139,11 @@ def _dispatch(
     n = math.prod(batch)
     if 0 < n <= SMALL:
         return small(one, arrays, tails, batch, out_tails)
-    if n <= BLOCK:
+    if block is None:
+        # one float out per rotation (an angle): smaller blocks keep the temporaries below the output
+        block = BLOCK // 2 if not isinstance(out_tails, list) and math.prod(out_tails) <= 1 else BLOCK
+    if n <= max(block, BLOCK):
         return many(*arrays)
-    # one float out per rotation (an angle): smaller blocks keep the temporaries below the output
-    block = BLOCK // 2 if not isinstance(out_tails, list) and math.prod(out_tails) <= 1 else BLOCK
     return blockwise(many, arrays, tails, batch, out_tails, block, out_dtypes)
 
 

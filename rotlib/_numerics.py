@@ -47,6 +47,45 @@ def batch_shape(*shapes: tuple[int, ...]) -> tuple[int, ...]:
 # ---------------------------------------------------------------------------
 
 
+_ONES = {n: np.ones(n) for n in (3, 4, 9)}
+
+
+def dot(a: F64, b: F64) -> F64:
+    """Dot products over the last axis, batch shapes broadcast (``einsum``: overflow gives inf, silently)."""
+    return np.asarray(np.einsum("...i,...i->...", a, b))
+
+
+def sq_norm(v: F64) -> F64:
+    """Squared Euclidean norms over the last axis, as :func:`dot`."""
+    return np.asarray(np.einsum("...i,...i->...", v, v))
+
+
+def sq_norm_range(v: F64) -> tuple[float, float]:
+    """``(min, max)`` of the squared norms over the last axis (length 3, 4 or 9), for range tests.
+
+    Above a few thousand numbers, ``square(v) @ ones``: NumPy's matrix-vector
+    product sums the few squares of each row about twice as fast as
+    ``einsum``, but its rounding may depend on the array's size, so it serves
+    only tests of the range, never values a result is computed from (those
+    must not depend on how a batch is cut into blocks).
+    """
+    if v.size < 4096:
+        n2 = sq_norm(v)
+        return float(np.minimum.reduce(n2, axis=None)), float(np.maximum.reduce(n2, axis=None))
+    k = v.shape[-1]
+    flat = v.reshape(-1, k)
+    ones = _ONES[k]
+    lo, hi = math.inf, -math.inf
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        for s in range(0, flat.shape[0], 8192):  # blocks: no full-size temporary
+            n2 = np.square(flat[s : s + 8192]) @ ones
+            lo = min(lo, float(np.minimum.reduce(n2)))  # min/max of floats keep a NaN only
+            hi = max(hi, float(np.maximum.reduce(n2)))  # sometimes: test it below
+            if lo != lo or hi != hi:
+                return math.nan, math.nan
+    return lo, hi
+
+
 def _pow2_scaled(v: F64) -> tuple[F64, NDArray[np.int32]]:
     """Rows scaled exactly by ``2**-e`` so that their largest entry is in [0.5, 1); and ``e``."""
     _, e = np.frexp(np.abs(v).max(axis=-1))
@@ -55,12 +94,12 @@ def _pow2_scaled(v: F64) -> tuple[F64, NDArray[np.int32]]:
 
 def norm(v: F64) -> F64:
     """Euclidean norm over the last axis, without underflow or overflow."""
-    n = np.asarray(np.sqrt(np.einsum("...i,...i->...", v, v)))
+    n = np.asarray(np.sqrt(sq_norm(v)))
     bad = ~((n >= TINY) & (n <= HUGE))
     if np.count_nonzero(bad):
         vs, e = _pow2_scaled(v[bad])
         with np.errstate(over="ignore"):  # a norm above the float limit is inf
-            n[bad] = np.ldexp(np.sqrt(np.einsum("ij,ij->i", vs, vs)), e)
+            n[bad] = np.ldexp(np.sqrt(sq_norm(vs)), e)
     return n
 
 
@@ -72,13 +111,13 @@ def unit_rows(v: F64) -> tuple[F64, F64]:
     divided by the norm of the scaled row, so the result is a unit vector to
     rounding (dividing by a subnormal norm would not be).
     """
-    n = np.asarray(np.sqrt(np.einsum("...i,...i->...", v, v)))
+    n = np.asarray(np.sqrt(sq_norm(v)))
     bad = ~((n >= TINY) & (n <= HUGE))
     if not np.count_nonzero(bad):
         return v / n[..., None], n
     out = np.divide(v, n[..., None], out=np.zeros(v.shape), where=~bad[..., None])
     vs, e = _pow2_scaled(v[bad])
-    ns = np.sqrt(np.einsum("ij,ij->i", vs, vs))
+    ns = np.sqrt(sq_norm(vs))
     ok = ns > 0
     out[bad] = np.where(ok[:, None], vs / np.where(ok, ns, 1.0)[:, None], 0.0)
     with np.errstate(over="ignore"):
@@ -130,14 +169,31 @@ def det3(R: F64) -> F64:
     )
 
 
+# Column dot products of R^T R as sums over rows of the flattened matrices: (A[k], B[k])
+# for k = 3 m .. 3 m + 2 are the entry pairs of dot product m (00, 11, 22, 01, 02, 12).
+_GRAM_A = np.array([0, 3, 6, 1, 4, 7, 2, 5, 8, 0, 3, 6, 0, 3, 6, 1, 4, 7])
+_GRAM_B = np.array([0, 3, 6, 1, 4, 7, 2, 5, 8, 1, 4, 7, 2, 5, 8, 2, 5, 8])
+FEW_MATRICES = 256
+"""Up to this many matrices :func:`orthogonality_error` works on transposed rows (fewer calls)."""
+
+
 def orthogonality_error(R: F64) -> F64:
     """max |R^T R - I| per matrix from the six column dot products (NaN if they overflow)."""
-    c0, c1, c2 = R[..., :, 0], R[..., :, 1], R[..., :, 2]
-    err = np.asarray(np.abs(np.einsum("...i,...i->...", c0, c0) - 1.0))
-    for a, b in ((c1, c1), (c2, c2)):
-        err = np.fmax(err, np.abs(np.einsum("...i,...i->...", a, b) - 1.0))
-    for a, b in ((c0, c1), (c0, c2), (c1, c2)):
-        err = np.fmax(err, np.abs(np.einsum("...i,...i->...", a, b)))
+    n = R.size // 9
+    if 0 < n <= FEW_MATRICES:  # a dozen NumPy calls on (18, n) rows instead of ~30 on columns
+        T = np.ascontiguousarray(R.reshape(n, 9).T)
+        P = T.take(_GRAM_A, axis=0)
+        P *= T.take(_GRAM_B, axis=0)
+        D = np.add.reduce(P.reshape(6, 3, n), axis=1)
+        D[:3] -= 1.0
+        err = np.abs(D, out=D).max(axis=0).reshape(R.shape[:-2])
+    else:
+        c0, c1, c2 = R[..., :, 0], R[..., :, 1], R[..., :, 2]
+        err = np.abs(dot(c0, c0) - 1.0)
+        for a, b in ((c1, c1), (c2, c2)):
+            err = np.fmax(err, np.abs(dot(a, b) - 1.0))
+        for a, b in ((c0, c1), (c0, c2), (c1, c2)):
+            err = np.fmax(err, np.abs(dot(a, b)))
     # inf - inf in an overflowing dot product is NaN: report it as inf (not a rotation).
     return np.where(np.isnan(err), np.inf, err)
 
@@ -207,6 +263,39 @@ def half_sincos_float(angle: float) -> tuple[float, float]:
         return _HALF_COS[k % 8], _HALF_SIN[k % 8]
     h = 0.5 * angle
     return math.cos(h), math.sin(h)
+
+
+def half_turn_pair(angle: F64) -> tuple[F64, F64]:
+    r"""A pair proportional to ``(cos(angle / 2), sin(angle / 2))``, for formulas that normalize.
+
+    One transcendental instead of two: with :math:`\tau = \tan(\theta/4)`,
+
+    .. math:: (1 - \tau^2,\; 2\tau) = (1 + \tau^2)
+              \left(\cos\tfrac{\theta}{2},\; \sin\tfrac{\theta}{2}\right).
+
+    NumPy's float64 ``tan`` is vectorized and within an ulp; its ``sin`` and
+    ``cos`` are not, and cost three to four times as much together. The pair
+    is exact in direction to a few ulps at every angle (:math:`\tau` stays
+    finite: the float nearest a pole gives :math:`|\tau| \approx 1.6\cdot
+    10^{16}`, whose square is far from overflow), but its length is
+    :math:`1 + \tau^2`, so it is for callers that normalize anyway, such as
+    the matrix of a quaternion with its normalization folded in (where the
+    quaternion itself is the output, :func:`half_sincos` keeps it unit to an
+    ulp). Exact quarter turns give the exact table pair, as in :func:`half_sincos`.
+    """
+    buf = np.empty((2,) + angle.shape)
+    a, b = buf[0], buf[1]
+    tau = np.multiply(angle, 0.25, out=b)
+    np.tan(tau, out=tau)
+    np.multiply(tau, tau, out=a)
+    np.subtract(1.0, a, out=a)
+    tau *= 2.0
+    exact = _quarter_turns(angle, np.empty(angle.shape))
+    if exact is not None:
+        i = np.rint(angle[exact] * (1.0 / HALF_PI)).astype(np.int64) % 8
+        a[exact] = _HALF_COS_A[i]
+        b[exact] = _HALF_SIN_A[i]
+    return a, b
 
 
 def sincos(angle: F64) -> tuple[F64, F64]:

@@ -243,8 +243,8 @@ def nonzero_quaternion(q: ArrayLike, name: str = "q") -> F64:
     """
     arr = as_array(q, name, (4,))
     if arr.size:
-        n2 = np.einsum("...i,...i->...", arr, arr)
-        if np.count_nonzero(n2) != n2.size and not arr.any(axis=-1).all():  # n2 == 0 for subnormal q too
+        # a zero squared norm: a zero quaternion, or a subnormal one (whose squares underflow)
+        if not _numerics.sq_norm_range(arr)[0] > 0 and not arr.any(axis=-1).all():
             raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
     return arr
 
@@ -365,10 +365,11 @@ def moderate_quaternion(q: F64, name: str = "q") -> F64:
     """
     if q.size == 0:
         return require_finite(q, name)
-    n2 = np.einsum("...i,...i->...", q, q)
-    if np.minimum.reduce(n2, axis=None) >= _Q_LO and np.maximum.reduce(n2, axis=None) <= _Q_HI:
+    lo, hi = _numerics.sq_norm_range(q)
+    if lo >= _Q_LO and hi <= _Q_HI:
         return q  # NaN and inf fail these comparisons: in range means finite too
     require_finite(q, name)
+    n2 = _numerics.sq_norm(q)
     u, n = _numerics.unit_rows(q)
     if not (n > 0).all():
         raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
@@ -399,8 +400,7 @@ def axis_angle(axis: ArrayLike, angle: ArrayLike) -> tuple[F64, F64, tuple[int, 
     theta = as_array(angle, "angle")
     batch = broadcast_batch(("axis", k, 1), ("angle", theta, 0))
     if k.size:
-        n2 = np.einsum("...i,...i->...", k, k)
-        if np.count_nonzero(n2) != n2.size:
+        if not _numerics.sq_norm_range(k)[0] > 0:
             zero = ~k.any(axis=-1)  # exact zeros (n2 also underflows for subnormal axes)
             if (np.broadcast_to(zero, batch) & (theta != 0)).any():
                 raise ValueError("axis is a zero vector while angle is non-zero: no rotation axis")

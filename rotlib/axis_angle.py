@@ -91,7 +91,9 @@ def to_matrix(axis: ArrayLike, angle: ArrayLike) -> F64:
         theta = float(angle)
         return _validate.matrix(_aa.to_matrix_one(_validate.axis_angle_floats(kf, theta), theta))
     k, theta, batch = _validate.axis_angle(axis, angle)
-    return _batch.dispatch(_aa.to_matrix_one, _aa.to_matrix, [k, theta], [1, 0], (3, 3), batch)
+    return _batch.dispatch(
+        _aa.to_matrix_one, _aa.to_matrix, [k, theta], [1, 0], (3, 3), batch, block=_batch.MATRIX_BLOCK
+    )
 
 
 def exp(rotvec: ArrayLike) -> F64:
@@ -135,7 +137,7 @@ def exp(rotvec: ArrayLike) -> F64:
     if vf is not None:
         return _validate.matrix(_aa.exp_one(_validate.finite_norm_floats(vf, "rotvec")))
     v = _validate.finite_norms(_validate.as_array(rotvec, "rotvec", (3,)), "rotvec")
-    return _batch.dispatch(_aa.exp_one, _aa.exp, [v], [1], (3, 3))
+    return _batch.dispatch(_aa.exp_one, _aa.exp, [v], [1], (3, 3), block=_batch.MATRIX_BLOCK)
 
 
 def log(R: ArrayLike) -> F64:

@@ -449,7 +449,7 @@ def to_matrix(q: ArrayLike) -> F64:
     if qf is not None:
         return _validate.matrix(_q.to_matrix_one(_validate.moderate_quaternion_floats(qf)))
     qa = _validate.moderate_quaternion(_validate.as_array(q, "q", (4,), finite=False), "q")
-    return _batch.dispatch(_q.to_matrix_one, _q.to_matrix, [qa], [1], (3, 3))
+    return _batch.dispatch(_q.to_matrix_one, _q.to_matrix, [qa], [1], (3, 3), block=_batch.MATRIX_BLOCK)
 
 
 def angle_between(p: ArrayLike, q: ArrayLike) -> F64:

@@ -421,7 +421,7 @@ def random(size: int | tuple[int, ...] | None = None, rng: int | np.random.Gener
     gen = _validate.as_rng(rng, "rng")
     q = gen.standard_normal(shape + (4,))
     # A draw of exactly zero has probability zero; guard anyway.
-    zero = ~(np.einsum("...i,...i->...", q, q) > 0)
+    zero = ~(_numerics.sq_norm(q) > 0)
     if zero.any():
         q[zero] = [1.0, 0.0, 0.0, 0.0]
     return _q.to_matrix(q)

@@ -37,7 +37,11 @@ def _short(q0, q1):
 @given(q0=unit_quaternions(), q1=unit_quaternions())
 def test_endpoints(f, q0, q1):
     assert max_abs(f(q0, q1, 0.0), q0) <= 1e-15 * 2
-    assert max_abs(f(q0, q1, 1.0), _short(q0, q1)) <= 1e-15 * 2
+    end = f(q0, q1, 1.0)
+    if abs(np.dot(q0, q1)) <= 1e-15:  # a quarter turn apart: both signs are equally short
+        assert min(max_abs(end, q1), max_abs(end, -q1)) <= 1e-15 * 2
+    else:
+        assert max_abs(end, _short(q0, q1)) <= 1e-15 * 2
     assert max_abs(f(q0, q1, 1.0, shortest=False), q1) <= 1e-15 * 2
 
 

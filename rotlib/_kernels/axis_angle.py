@@ -27,7 +27,7 @@ def exp(v: F64, out: F64 | None = None) -> F64:
     n = v.size // 3
     if out is None:
         out = np.empty(v.shape[:-1] + (3, 3))
-    _q.matrix_rows(_q.rotvec_rows(v.reshape(n, 3).T), out.reshape(n, 9))
+    _q.matrix_rows(_q.rotvec_rows(v.reshape(n, 3).T, unit=False), out.reshape(n, 9))
     return out
 
 
@@ -44,24 +44,36 @@ def to_matrix_one(k: list[float], theta: float) -> list[float]:
 
 
 def to_matrix(k: F64, theta: F64, out: F64 | None = None) -> F64:
-    """The quaternion of (axis, angle) built as component rows, straight into the matrix kernel.
+    r"""The quaternion of (axis, angle) built as component rows, straight into the matrix kernel.
 
-    The same products as ``_q.to_matrix(_q.from_axis_angle(k, theta))``,
-    without writing the quaternions as (n, 4) rows and reading them back.
+    The matrix kernel folds the normalization in, so the rows need only be
+    proportional to the quaternion: :math:`(a \lVert k\rVert, b\, k)` with
+    :math:`(a, b) \propto (\cos\frac\theta2, \sin\frac\theta2)` from
+    :func:`rotlib._numerics.half_turn_pair` (one ``tan``). Axes of moderate
+    length are used as they are (no division); others (tiny, huge, or the zero
+    axis of an identity) are normalized first, exactly scaled.
     """
     batch = _numerics.batch_shape(k.shape[:-1], theta.shape)
     n = math.prod(batch)
-    if n <= _q.FEW:  # few rows: the (n, 4) quaternions cost fewer calls than the row layout
-        return _q.to_matrix(_q.from_axis_angle(k, theta), out)
-    ku, _ = _numerics.unit_rows(k)
-    c, s = _numerics.half_sincos(theta)
     if out is None:
         out = np.empty(batch + (3, 3))
+    a, b = _numerics.half_turn_pair(theta)
     Q = np.empty((4, n))
-    Q[0].reshape(batch)[...] = c
-    np.multiply(np.moveaxis(np.broadcast_to(ku, batch + (3,)), -1, 0), s, out=Q[1:].reshape((3,) + batch))
+    Qb = Q.reshape((4,) + batch)
+    n2 = _numerics.sq_norm(k)
+    if n2.size and np.minimum.reduce(n2, axis=None) >= _N2_LO and np.maximum.reduce(n2, axis=None) <= _N2_HI:
+        np.multiply(np.sqrt(n2), a, out=Qb[0])
+        np.multiply(np.moveaxis(np.broadcast_to(k, batch + (3,)), -1, 0), b, out=Qb[1:])
+    else:
+        ku, _ = _numerics.unit_rows(k)
+        Qb[0] = a
+        np.multiply(np.moveaxis(np.broadcast_to(ku, batch + (3,)), -1, 0), b, out=Qb[1:])
     _q.matrix_rows(Q, out.reshape(n, 9))
     return out
+
+
+_N2_LO, _N2_HI = 1e-280, 1e280
+"""Squared axis lengths used as they are by :func:`to_matrix` (the matrix kernel squares them again)."""
 
 
 def from_matrix_one(r: list[float]) -> tuple[list[float], float]:

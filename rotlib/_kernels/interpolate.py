@@ -48,7 +48,7 @@ def slerp(q0: F64, q1: F64, t: F64, shortest: bool = True, out: F64 | None = Non
     q0, _ = _numerics.unit_rows(q0)
     q1, _ = _numerics.unit_rows(q1)
     if shortest:
-        d = np.einsum("...i,...i->...", q0, q1)
+        d = _numerics.dot(q0, q1)
         q1 = np.where((d < 0)[..., None], -q1, q1)
     diff = _numerics.norm(q0 - q1)
     omega = 2.0 * np.arctan2(diff, _numerics.norm(q0 + q1))
@@ -88,7 +88,7 @@ def nlerp(q0: F64, q1: F64, t: F64, shortest: bool) -> tuple[F64, F64]:
     q0, _ = _numerics.unit_rows(q0)
     q1, _ = _numerics.unit_rows(q1)
     if shortest:
-        d = np.einsum("...i,...i->...", q0, q1)
+        d = _numerics.dot(q0, q1)
         q1 = np.where((d < 0)[..., None], -q1, q1)
     s = np.maximum(1.0, np.abs(t))
     q = ((1.0 - t) / s)[..., None] * q0 + (t / s)[..., None] * q1

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from .. import _numerics
 from .quaternion import multiply
 
 F64 = NDArray[np.float64]
@@ -19,7 +20,7 @@ F64 = NDArray[np.float64]
 def increments(theta: F64) -> F64:
     r"""Unit quaternions :math:`(\cos\frac{|\theta|}{2}, \frac{\theta}{|\theta|}\sin\frac{|\theta|}{2})`
     of rotation vectors ``theta`` (..., 3), exact near 0 (ratio 1/2 there)."""
-    n = np.sqrt(np.einsum("...i,...i->...", theta, theta))
+    n = np.sqrt(_numerics.sq_norm(theta))
     half = 0.5 * n
     out = np.empty(theta.shape[:-1] + (4,))
     out[..., 0] = np.cos(half)
@@ -48,9 +49,9 @@ def integrate(q0: F64, theta: F64) -> F64:
         head = P[..., :d, :]
         tail = multiply(P[..., : n - d, :], P[..., d:, :])
         P = np.concatenate([np.broadcast_to(head, tail.shape[:-2] + head.shape[-2:]), tail], axis=-2)
-        P /= np.sqrt(np.einsum("...i,...i->...", P, P))[..., None]
+        P /= np.sqrt(_numerics.sq_norm(P))[..., None]
         d *= 2
     out = multiply(q0[..., None, :], P)
-    out /= np.sqrt(np.einsum("...i,...i->...", out, out))[..., None]
+    out /= np.sqrt(_numerics.sq_norm(out))[..., None]
     start = np.broadcast_to(q0[..., None, :], out.shape[:-2] + (1, 4))
     return np.concatenate([start, out], axis=-2)

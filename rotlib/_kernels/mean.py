@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from .. import _numerics
 from .._numerics import det3
 
 F64 = NDArray[np.float64]
@@ -91,7 +92,7 @@ def minimal_rotation(a: F64, b: F64) -> F64:
     ub = b / np.linalg.norm(b, axis=-1, keepdims=True)
     c = np.cross(ub, ua)
     s = np.linalg.norm(c, axis=-1)
-    cos = np.einsum("...i,...i->...", ub, ua)
+    cos = _numerics.dot(ub, ua)
     angle = np.arctan2(s, cos)
     k = np.argmin(np.abs(ub), axis=-1)
     e = np.eye(3)[k]
@@ -112,5 +113,5 @@ def minimal_rotation(a: F64, b: F64) -> F64:
 def rms_residual(a: F64, b: F64, R: F64, w: F64) -> F64:
     r"""Weighted RMS of :math:`|a_i - R b_i|` over the set axis (weights ``w`` sum to 1)."""
     res = a - np.einsum("...ij,...nj->...ni", R, b)
-    out: F64 = np.sqrt(np.einsum("...n,...n->...", w, np.einsum("...i,...i->...", res, res)))
+    out: F64 = np.sqrt(np.einsum("...n,...n->...", w, _numerics.sq_norm(res)))
     return out

@@ -228,7 +228,7 @@ def from_matrix(R: F64, out: F64 | None = None) -> F64:
     rows = _K_INDEX[pivot.reshape(-1)]
     rows += np.arange(0, flat.size, 10)[:, None]  # flat indices of the pivot row of K
     q = flat.ravel().take(rows).reshape(values.shape[:-1] + (4,))
-    q /= np.sqrt(np.einsum("...i,...i->...", q, q))[..., None]
+    q /= np.sqrt(_numerics.sq_norm(q))[..., None]
     w = q[..., 0]
     if np.count_nonzero(w == 0):
         res = canonical(q)
@@ -365,8 +365,13 @@ def from_rotvec(v: F64, out: F64 | None = None) -> F64:
     return q
 
 
-def rotvec_rows(c: F64) -> F64:
-    """:func:`from_rotvec_one` on component rows: (3, n) rows x, y, z in, (4, n) rows w, x, y, z out."""
+def rotvec_rows(c: F64, unit: bool = True) -> F64:
+    """:func:`from_rotvec_one` on component rows: (3, n) rows x, y, z in, (4, n) rows w, x, y, z out.
+
+    ``unit=False`` returns the same quaternions scaled by a positive factor per
+    row (:func:`rotlib._numerics.half_turn_pair`: one ``tan`` instead of a
+    ``sin`` and a ``cos``), for the matrix kernel, which normalizes anyway.
+    """
     c = np.ascontiguousarray(c)
     with np.errstate(over="ignore"):  # huge vectors: recomputed below, scaled
         t2 = c[0] * c[0]
@@ -380,7 +385,7 @@ def rotvec_rows(c: F64) -> F64:
     if extreme:
         bad = ~((theta >= _numerics.TINY) & (theta <= _numerics.HUGE))
         theta[bad] = 0.0  # placeholders, recomputed below
-    cw, s = _numerics.half_sincos(theta)
+    cw, s = _numerics.half_sincos(theta) if unit else _numerics.half_turn_pair(theta)
     Q[0] = cw
     if extreme:  # sin(theta / 2) / theta is 1/2 at the placeholders
         h = np.divide(s, theta, out=np.full(theta.shape, 0.5), where=theta > 0)
@@ -408,7 +413,7 @@ def angle_between(p: F64, q: F64, out: F64 | None = None) -> F64:
     """4 atan2(|p - q'|, |p + q'|) with q' = +-q on p's hemisphere, p and q normalized."""
     p, _ = _numerics.unit_rows(p)
     q, _ = _numerics.unit_rows(q)
-    d = np.einsum("...i,...i->...", p, q)
+    d = _numerics.dot(p, q)
     q = np.where((d < 0)[..., None], -q, q)
     res = np.arctan2(_numerics.norm(p - q), _numerics.norm(p + q), out=out)
     res *= 4.0

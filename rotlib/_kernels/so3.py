@@ -101,7 +101,7 @@ def relative_angle(R1: F64, R2: F64, out: F64 | None = None) -> F64:
     b0, b1, b2 = R2[..., :, 0], R2[..., :, 1], R2[..., :, 2]
 
     def dot(u: F64, v: F64) -> F64:
-        return np.asarray(np.einsum("...i,...i->...", u, v))
+        return np.asarray(_numerics.dot(u, v))
 
     c = 0.5 * (dot(a0, b0) + dot(a1, b1) + dot(a2, b2) - 1.0)
     sx = dot(a2, b1) - dot(a1, b2)
@@ -141,7 +141,7 @@ def orthonormalize_gram_schmidt(M: F64, out: tuple[F64, F64] | None = None) -> t
     M = M * _numerics.matrix_scale(M)[..., None, None]
     x, nx = _numerics.unit_rows(np.ascontiguousarray(M[..., :, 0]))
     y0 = np.ascontiguousarray(M[..., :, 1])
-    y = y0 - np.einsum("...i,...i->...", x, y0)[..., None] * x
+    y = y0 - _numerics.dot(x, y0)[..., None] * x
     yu, ny = _numerics.unit_rows(y)
     z = np.cross(x, yu)
     n0 = _numerics.norm(y0)
