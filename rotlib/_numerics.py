@@ -79,10 +79,10 @@ def sq_norm_range(v: F64) -> tuple[float, float]:
     with np.errstate(over="ignore", under="ignore", invalid="ignore"):
         for s in range(0, flat.shape[0], 8192):  # blocks: no full-size temporary
             n2 = np.square(flat[s : s + 8192]) @ ones
-            lo = min(lo, float(np.minimum.reduce(n2)))  # min/max of floats keep a NaN only
-            hi = max(hi, float(np.maximum.reduce(n2)))  # sometimes: test it below
-            if lo != lo or hi != hi:
+            b_lo, b_hi = float(np.minimum.reduce(n2)), float(np.maximum.reduce(n2))
+            if b_lo != b_lo:  # NaN (Python's min and max would drop it)
                 return math.nan, math.nan
+            lo, hi = min(lo, b_lo), max(hi, b_hi)
     return lo, hi
 
 
@@ -283,6 +283,9 @@ def half_turn_pair(angle: F64) -> tuple[F64, F64]:
     quaternion itself is the output, :func:`half_sincos` keeps it unit to an
     ulp). Exact quarter turns give the exact table pair, as in :func:`half_sincos`.
     """
+    if angle.ndim == 0:
+        a0, b0 = half_turn_pair(angle.reshape(1))
+        return a0.reshape(()), b0.reshape(())
     buf = np.empty((2,) + angle.shape)
     a, b = buf[0], buf[1]
     tau = np.multiply(angle, 0.25, out=b)

@@ -329,8 +329,13 @@ def orthonormalize(R: ArrayLike, method: str = "svd") -> F64:
     True
     """
     _validate.as_choice(method, "method", ("svd", "gram_schmidt"))
+    if method == "svd":
+        m = _validate.floats33(R)
+        single = _so3.orthonormalize_one(m) if m is not None else None
+        if single is not None:
+            return _validate.matrix(single)
     M = _validate.as_array(R, "R", (3, 3))
-    kernel = _so3.orthonormalize_svd if method == "svd" else _so3.orthonormalize_gram_schmidt
+    kernel = _so3.orthonormalize_polar if method == "svd" else _so3.orthonormalize_gram_schmidt
     Q, ratio = _batch.arrays_pair(kernel, [M], [2], [(3, 3), ()])
     if method == "svd" and not (ratio > _RANK_TOL).all():
         raise ValueError(

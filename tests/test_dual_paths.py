@@ -52,6 +52,7 @@ TABLE = {
     "euler.from_matrix": lambda g, n: (_mats(g, n), "YXZ"),
     "euler.from_quaternion": lambda g, n: (_quats(g, n), "zyz"),
     "so3.angle_between": lambda g, n: (_mats(g, n), _mats(g, n)),
+    "so3.orthonormalize": lambda g, n: (_mats(g, n) + 1e-6 * g.normal(size=(n, 3, 3)), "svd"),
     "so3.rot_x": lambda g, n: (g.uniform(-4, 4, n),),
     "so3.rot_y": lambda g, n: (g.uniform(-4, 4, n),),
     "so3.rot_z": lambda g, n: (g.uniform(-4, 4, n),),

@@ -11,6 +11,7 @@ import warnings
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 import rotlib as rl
 
@@ -323,3 +324,114 @@ def test_compositions_of_quarter_turns_are_exact():
         np.testing.assert_array_equal(R, np.round(R))
         for i in range(3):
             np.testing.assert_array_equal(rl.euler.to_matrix(k[i].tolist(), seq), R[i])
+
+
+# --- 0.2 speed work: the new kernels keep every contract of the old ones -------------------
+
+
+@pytest.mark.parametrize("n", [1, 6, 600, 9000])
+def test_axis_angle_to_matrix_with_one_angle_for_many_axes(n):
+    """A batch of axes with one scalar angle (the half-angle pair of a 0-d angle); regression."""
+    rng = np.random.default_rng(n)
+    k = rng.normal(size=(n, 3)) * rng.uniform(0.1, 10.0, size=(n, 1))
+    R = rl.axis_angle.to_matrix(k, np.pi)
+    ref = Rotation.from_rotvec(np.pi * k / np.linalg.norm(k, axis=1, keepdims=True)).as_matrix()
+    assert R.shape == (n, 3, 3) and np.abs(R - ref).max() <= 2e-15
+
+
+@pytest.mark.parametrize("n", [5, 600, 9000])
+def test_matrix_kernels_at_extreme_axis_lengths_and_quarter_turns(n):
+    """Axes of every scale, zero axes at angle 0, and exact quarter turns, on the few-row and row paths."""
+    rng = np.random.default_rng(7)
+    k = rng.normal(size=(n, 3))
+    k[0] *= 1e-300
+    k[1] *= 1e300
+    k[2] = 0.0
+    theta = rng.uniform(-7, 7, n)
+    theta[2] = 0.0
+    theta[3] = 3 * np.pi / 2
+    k[3] = [0.0, 0.0, 2.0]
+    R = rl.axis_angle.to_matrix(k, theta)
+    np.testing.assert_array_equal(R[2], np.eye(3))
+    np.testing.assert_array_equal(R[3], np.round(rl.so3.rot_z(3 * np.pi / 2)))
+    assert rl.so3.is_rotation_matrix(R).all()
+    for i in [0, 1] + list(range(4, n))[:50]:
+        ks = np.ldexp(k[i], -np.frexp(np.abs(k[i]).max())[1])  # exact scaling, then normalize
+        ref = Rotation.from_rotvec(theta[i] * ks / np.linalg.norm(ks)).as_matrix()
+        assert np.abs(R[i] - ref).max() <= 4e-15, i
+    v = k[3:] * theta[3:, None]
+    np.testing.assert_array_equal(rl.axis_angle.exp(v)[0], np.round(rl.so3.rot_z(3 * np.pi)))
+
+
+def test_half_turn_pair_is_proportional_to_the_half_angle_cosine_and_sine():
+    from rotlib import _numerics
+
+    theta = np.concatenate([np.linspace(-20, 20, 4001), [0.0, np.pi, -np.pi, 2 * np.pi, 1e-300, 1e300]])
+    a, b = _numerics.half_turn_pair(theta)
+    n = np.hypot(a, b)
+    assert np.abs(a / n - np.cos(theta / 2)).max() <= 4e-16
+    assert np.abs(b / n - np.sin(theta / 2)).max() <= 4e-16
+    q = np.array([0.0, np.pi / 2, np.pi, 3 * np.pi / 2, 2 * np.pi])
+    a, b = _numerics.half_turn_pair(q)  # the exact table at quarter turns
+    np.testing.assert_array_equal(a, [1.0, np.sqrt(0.5), 0.0, -np.sqrt(0.5), -1.0])
+    np.testing.assert_array_equal(b, [0.0, np.sqrt(0.5), 1.0, np.sqrt(0.5), 0.0])
+    a0, b0 = _numerics.half_turn_pair(np.array(np.pi))
+    assert a0.shape == () and float(a0) == 0.0 and float(b0) == 1.0
+
+
+@pytest.mark.parametrize("n", [3, 100, 300, 5000])
+def test_orthogonality_error_same_on_the_row_and_column_forms(n, monkeypatch):
+    from rotlib import _numerics
+
+    rng = np.random.default_rng(n)
+    R = rl.so3.random(n, rng=rng) + 1e-7 * rng.normal(size=(n, 3, 3))
+    R[0] *= 1e200  # overflowing dot products: inf, not NaN
+    with np.errstate(over="ignore", invalid="ignore"):  # as its callers do
+        err = _numerics.orthogonality_error(R)
+        monkeypatch.setattr(_numerics, "FEW_MATRICES", 10**9 if n > 256 else 0)
+        other = _numerics.orthogonality_error(R)
+    np.testing.assert_array_equal(err, other)
+    assert err[0] == np.inf and (err[1:] < 1e-6).all()
+
+
+def test_squared_norm_range_blocks_and_nan():
+    from rotlib import _numerics
+
+    rng = np.random.default_rng(2)
+    q = rng.normal(size=(30000, 4))
+    n2 = np.einsum("ij,ij->i", q, q)
+    lo, hi = _numerics.sq_norm_range(q)
+    assert abs(lo - n2.min()) <= 1e-15 * n2.min() and abs(hi - n2.max()) <= 1e-15 * n2.max()
+    q[20000, 2] = np.nan
+    lo, hi = _numerics.sq_norm_range(q)
+    assert not (lo >= 0) and not (hi >= 0)  # NaN fails every range test
+    q[20000, 2] = np.inf
+    assert _numerics.sq_norm_range(q)[1] == np.inf
+
+
+@pytest.mark.parametrize("scale", [1e-6, 0.3, 3.0])
+def test_orthonormalize_newton_equals_the_single_path_and_beats_the_svd(scale):
+    """Newton's polar iteration: bit-identical on every path, within 2 ulps of the polar factor."""
+    rng = np.random.default_rng(11)
+    M = rl.so3.random(200, rng=rng) + scale * rng.normal(size=(200, 3, 3))
+    M = M[np.linalg.det(M) > 0]
+    Q = rl.so3.orthonormalize(M)
+    for i in range(0, len(M), 17):
+        np.testing.assert_array_equal(rl.so3.orthonormalize(M[i].tolist()), Q[i])
+    U, _, Vt = np.linalg.svd(M)
+    ref = U @ Vt
+    assert np.abs(Q - ref).max() <= 1e-14  # LAPACK's own factors are the less exact ones
+    assert np.abs(np.swapaxes(Q, -1, -2) @ Q - np.eye(3)).max() <= 5e-16
+
+
+def test_orthonormalize_hands_reflections_and_ill_conditioned_matrices_to_the_svd():
+    mirror = np.diag([1.0, 1.0, -1.0]) @ rl.so3.rot_z(0.3)
+    Q = rl.so3.orthonormalize(mirror)  # det < 0: the nearest rotation, not the polar factor
+    assert rl.so3.is_rotation_matrix(Q) and np.linalg.det(Q) > 0
+    np.testing.assert_array_equal(rl.so3.orthonormalize([mirror.tolist()]), [Q])
+    thin = np.diag([1.0, 1.0, 1e-11])  # condition 1e11: the SVD decides (it accepts it)
+    np.testing.assert_allclose(rl.so3.orthonormalize(thin), np.eye(3), atol=1e-15)
+    with pytest.raises(ValueError, match="rank-deficient"):
+        rl.so3.orthonormalize(np.diag([1.0, 1.0, 1e-13]).tolist())
+    with pytest.raises(ValueError, match="rank-deficient"):
+        rl.so3.orthonormalize(np.zeros((4, 3, 3)))

@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 
 from .. import _numerics
 from .._numerics import det3
+from .so3 import orthonormalize_polar
 
 F64 = NDArray[np.float64]
 EPS = float(np.finfo(np.float64).eps)
@@ -34,15 +35,11 @@ def project(B: F64) -> tuple[F64, F64]:
 
     Returns ``(R, gap)`` with shapes ``(..., 3, 3)`` and ``(...)``.
     """
-    U, s, Vt = np.linalg.svd(B)
-    d = np.sign(det3(U) * det3(Vt))
-    d = np.where(d == 0, 1.0, d)
-    U = U.copy()
-    U[..., :, 2] *= d[..., None]
-    R = np.matmul(U, Vt)
-    # LAPACK's factors are orthogonal to a few ulps only; one Newton-Schulz
-    # step, R <- R (3 I - R^T R) / 2, brings that to about 1e-16.
-    R = 1.5 * R - 0.5 * np.matmul(R, np.matmul(np.swapaxes(R, -1, -2), R))
+    # R: Newton's polar iteration (the polar factor is the maximizer when det B > 0, to
+    # about an ulp, where LAPACK's factors give a few); the SVD for the other matrices.
+    R, _ = orthonormalize_polar(B)
+    s = np.linalg.svd(B, compute_uv=False)
+    d = np.sign(det3(B))  # sign det(U V^T); where det B = 0, sigma_3 = 0 and d does not matter
     top = s[..., 0]
     gap = np.divide(s[..., 1] + d * s[..., 2], top, out=np.zeros_like(top), where=top > 0)
     return R, gap

@@ -114,6 +114,120 @@ def relative_angle(R1: F64, R2: F64, out: F64 | None = None) -> F64:
     return out
 
 
+def orthonormalize_one(m: list[float]) -> list[float] | None:
+    r"""Nearest rotation to one well-conditioned matrix (nine floats) by Newton's polar iteration.
+
+    For :math:`\det M > 0` the nearest rotation is the orthogonal polar factor
+    of :math:`M`, the limit of the scaled Newton iteration (Higham 1986)
+
+    .. math:: X_{k+1} = \tfrac12\bigl(\gamma_k X_k + \gamma_k^{-1} X_k^{-\top}\bigr),
+              \qquad \gamma_k = \bigl(\lVert X_k^{-1}\rVert_F / \lVert X_k\rVert_F\bigr)^{1/2},
+
+    with :math:`X^{-\top} = \operatorname{cof}(X) / \det X`; it converges
+    quadratically (two or three steps for a drifted rotation), and the last
+    steps are unscaled. This is the SVD method's result (U V^T) without the
+    SVD, in Python floats. Returns None where the SVD must decide: a
+    determinant <= 0, or a Frobenius condition number above 1e10 (which
+    bounds the 2-norm one, so the rank test of the SVD cannot fail here).
+    """
+    big = max(abs(x) for x in m)
+    if not big > 0.0:
+        return None
+    e = -math.frexp(big)[1]
+    X = [math.ldexp(x, e) for x in m]  # exact scaling: largest entry in [0.5, 1)
+    scaled = True
+    for _ in range(40):
+        a, b, c, d, f, g, h, i, j = X
+        C = [f * j - g * i, g * h - d * j, d * i - f * h,
+             c * i - b * j, a * j - c * h, b * h - a * i,
+             b * g - c * f, c * d - a * g, a * f - b * d]  # cofactors: X^-T = C / det
+        det = a * C[0] + b * C[1] + c * C[2]
+        if not det > 0.0:
+            return None
+        nx = math.sqrt(sum(x * x for x in X))
+        nc = math.sqrt(sum(x * x for x in C)) / det  # |X^-1|_F
+        if nx * nc > 1e10:
+            return None
+        gam = math.sqrt(nc / nx) if scaled else 1.0
+        p, q = 0.5 * gam, 0.5 / (gam * det)
+        Y = [p * x + q * y for x, y in zip(X, C, strict=True)]
+        delta = max(abs(x - y) for x, y in zip(X, Y, strict=True))
+        X = Y
+        if delta <= 1e-15:
+            return X
+        if delta <= 1e-3:  # near the limit, unscaled steps converge quadratically
+            scaled = False
+    return None
+
+
+def orthonormalize_polar(M: F64, out: tuple[F64, F64] | None = None) -> tuple[F64, F64]:
+    """:func:`orthonormalize_one` on arrays, row for row the same arithmetic; the SVD where it gives up.
+
+    The nine entries of every matrix are rows of a (9, n) array; each matrix
+    stops at its own step (converged ones are frozen), so a matrix's result
+    does not depend on the others in its batch or block. Matrices that
+    :func:`orthonormalize_one` leaves to the SVD (determinant <= 0, Frobenius
+    condition above 1e10, no convergence) go through
+    :func:`orthonormalize_svd`. The second output is a lower bound of the
+    ratio of the smallest to the largest singular value (1 / the Frobenius
+    condition number) on the Newton rows, the ratio itself on the SVD rows.
+    """
+    n = M.size // 9
+    M9 = M.reshape(n, 9)
+    big = np.abs(M9).max(axis=1) if n else np.zeros(0)
+    _, e = np.frexp(big)
+    T = np.ascontiguousarray(np.ldexp(M9, -e[:, None]).T)  # exact scaling: largest entry in [0.5, 1)
+    fail = ~(big > 0.0)
+    done = np.zeros(n, dtype=bool)
+    scaled = np.ones(n, dtype=bool)
+    ratio: F64 = np.zeros(n)
+    C = np.empty((9, n))
+    with np.errstate(all="ignore"):  # failed rows compute nonsense, replaced below
+        for step in range(40):
+            act = ~(done | fail)
+            if not act.any():
+                break
+            a, b, c, d, f, g, h, i, j = T
+            np.subtract(f * j, g * i, out=C[0])
+            np.subtract(g * h, d * j, out=C[1])
+            np.subtract(d * i, f * h, out=C[2])
+            np.subtract(c * i, b * j, out=C[3])
+            np.subtract(a * j, c * h, out=C[4])
+            np.subtract(b * h, a * i, out=C[5])
+            np.subtract(b * g, c * f, out=C[6])
+            np.subtract(c * d, a * g, out=C[7])
+            np.subtract(a * f, b * d, out=C[8])
+            det = a * C[0] + b * C[1]
+            det += c * C[2]
+            fail |= act & ~(det > 0.0)
+            nx = np.sqrt(np.add.reduce(T * T, axis=0))
+            nc = np.sqrt(np.add.reduce(C * C, axis=0)) / det
+            cond = nx * nc
+            fail |= act & (cond > 1e10)
+            if step == 0:
+                ratio = 1.0 / cond
+            act &= ~fail
+            gam = np.where(scaled, np.sqrt(nc / nx), 1.0)
+            Y = (0.5 * gam) * T
+            Y += (0.5 / (gam * det)) * C
+            delta = np.abs(T - Y).max(axis=0)
+            T = np.where(act, Y, T)
+            done |= act & (delta <= 1e-15)
+            scaled &= ~(act & (delta <= 1e-3))
+    Q = np.ascontiguousarray(T.T).reshape(M.shape)
+    svd = ~done
+    if svd.any():
+        Qs, rs = orthonormalize_svd(np.ascontiguousarray(M9[svd]).reshape(-1, 3, 3))
+        Q.reshape(n, 3, 3)[svd] = Qs
+        ratio[svd] = rs
+    ratio = ratio.reshape(M.shape[:-2])
+    if out is None:
+        return Q, ratio
+    out[0][...] = Q
+    out[1][...] = ratio
+    return out
+
+
 def orthonormalize_svd(M: F64, out: tuple[F64, F64] | None = None) -> tuple[F64, F64]:
     """Nearest rotations (Higham 1989) and the ratio of the smallest to the largest singular value.
 
