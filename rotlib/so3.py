@@ -295,6 +295,12 @@ def orthonormalize(R: ArrayLike, method: str = "svd") -> F64:
         :math:`R = U \Sigma V^\top`,
         :math:`\hat R = U \operatorname{diag}(1, 1, \det U V^\top) V^\top`
         (Higham 1989). The best possible fix, and symmetric in the columns.
+        For :math:`\det R > 0` this is the orthogonal polar factor
+        :math:`U V^\top`, computed without the SVD by Newton's scaled
+        iteration :math:`X \leftarrow \frac12(\gamma X + \gamma^{-1}
+        X^{-\top})` (Higham 1986), which converges quadratically and lands
+        within about an ulp of it; matrices with :math:`\det R \le 0` (or
+        nearly singular ones) go through the SVD itself.
     ``"gram_schmidt"``
         Keep the direction of the first column, make the second orthogonal
         to it, and take the third as their cross product. Cheaper, but it
@@ -320,6 +326,12 @@ def orthonormalize(R: ArrayLike, method: str = "svd") -> F64:
     ValueError
         For an unknown ``method``, or a zero or rank-deficient matrix (which
         has no unique nearest rotation).
+
+    References
+    ----------
+    N. J. Higham, "Computing the polar decomposition, with applications",
+    *SIAM J. Sci. Stat. Comput.* 7(4), 1160-1174, 1986.
+    N. J. Higham, *Functions of Matrices*, SIAM, 2008, chapter 8.
 
     Examples
     --------
