@@ -347,6 +347,10 @@ def orthonormalize(R: ArrayLike, method: str = "svd") -> F64:
         if single is not None:
             return _validate.matrix(single)
     M = _validate.as_array(R, "R", (3, 3))
+    if method == "svd" and 0 < M.size <= 9 * _batch.SMALL:  # a few matrices: the float kernel
+        few = [_so3.orthonormalize_one(m) for m in M.reshape(-1, 9).tolist()]
+        if all(f is not None for f in few):
+            return np.array(few, dtype=np.float64).reshape(M.shape)
     kernel = _so3.orthonormalize_polar if method == "svd" else _so3.orthonormalize_gram_schmidt
     Q, ratio = _batch.arrays_pair(kernel, [M], [2], [(3, 3), ()])
     if method == "svd" and not (ratio > _RANK_TOL).all():
