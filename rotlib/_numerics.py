@@ -177,16 +177,43 @@ FEW_MATRICES = 256
 """Up to this many matrices :func:`orthogonality_error` works on transposed rows (fewer calls)."""
 
 
+def orthogonality_and_det(R: F64) -> tuple[F64, F64]:
+    """:func:`orthogonality_error` and :func:`det3` of the same matrices, in one pass for few."""
+    n = R.size // 9
+    if not 0 < n <= FEW_MATRICES:
+        return orthogonality_error(R), det3(R)
+    T = np.ascontiguousarray(R.reshape(n, 9).T)
+    # det3's arithmetic on rows: cofactors of the first row, then (T0 C0 - T1 C1) + T2 C2
+    C = T.take(_COF_A, axis=0)
+    C *= T.take(_COF_B, axis=0)
+    Y = T.take(_COF_C, axis=0)
+    Y *= T.take(_COF_D, axis=0)
+    C -= Y
+    C *= T[:3]
+    det = np.subtract(C[0], C[1], out=C[0])
+    det += C[2]
+    err = _orthogonality_rows(T)
+    return np.where(np.isnan(err), np.inf, err).reshape(R.shape[:-2]), det.reshape(R.shape[:-2])
+
+
+_COF_A, _COF_B = np.array([4, 3, 3]), np.array([8, 8, 7])  # b1 c2, b0 c2, b0 c1
+_COF_C, _COF_D = np.array([5, 5, 4]), np.array([7, 6, 6])  # b2 c1, b2 c0, b1 c0
+
+
+def _orthogonality_rows(T: F64) -> F64:
+    n = T.shape[1]
+    P = T.take(_GRAM_A, axis=0)
+    P *= T.take(_GRAM_B, axis=0)
+    D = np.add.reduce(P.reshape(6, 3, n), axis=1)
+    D[:3] -= 1.0
+    return np.abs(D, out=D).max(axis=0)
+
+
 def orthogonality_error(R: F64) -> F64:
     """max |R^T R - I| per matrix from the six column dot products (NaN if they overflow)."""
     n = R.size // 9
     if 0 < n <= FEW_MATRICES:  # a dozen NumPy calls on (18, n) rows instead of ~30 on columns
-        T = np.ascontiguousarray(R.reshape(n, 9).T)
-        P = T.take(_GRAM_A, axis=0)
-        P *= T.take(_GRAM_B, axis=0)
-        D = np.add.reduce(P.reshape(6, 3, n), axis=1)
-        D[:3] -= 1.0
-        err = np.abs(D, out=D).max(axis=0).reshape(R.shape[:-2])
+        err = _orthogonality_rows(np.ascontiguousarray(R.reshape(n, 9).T)).reshape(R.shape[:-2])
     else:
         c0, c1, c2 = R[..., :, 0], R[..., :, 1], R[..., :, 2]
         err = np.abs(dot(c0, c0) - 1.0)

@@ -152,7 +152,7 @@ def rotation_problem(R: F64, atol: float) -> str | None:
 
 
 def _rotation_problem(R: F64, atol: float) -> str | None:
-    err = _numerics.orthogonality_error(R)
+    err, det = _numerics.orthogonality_and_det(R)
     bad = ~(err <= atol)
     if bad.any():
         i = int(np.argmax(bad.ravel()))
@@ -163,7 +163,6 @@ def _rotation_problem(R: F64, atol: float) -> str | None:
             f"is not orthogonal: |R^T R - I| = {float(err.ravel()[i]):.3g}{where} "
             f"(worst {worst:.3g}) exceeds the tolerance {atol:.3g}"
         )
-    det = _numerics.det3(R)
     if not (det > 0).all():
         neg = np.argwhere(~(det > 0))
         where = f" at index {tuple(int(j) for j in neg[0])}" if det.ndim else ""
@@ -174,7 +173,8 @@ def _rotation_problem(R: F64, atol: float) -> str | None:
 def is_rotation(R: F64, atol: float) -> NDArray[np.bool_]:
     """The rule itself, per matrix: orthogonality error <= atol and positive determinant."""
     with np.errstate(over="ignore", invalid="ignore"):
-        return (_numerics.orthogonality_error(R) <= atol) & (_numerics.det3(R) > 0)
+        err, det = _numerics.orthogonality_and_det(R)
+        return (err <= atol) & (det > 0)
 
 
 BLOCK_CHECK = 4096
@@ -241,12 +241,17 @@ def nonzero_quaternion(q: ArrayLike, name: str = "q") -> F64:
 
     The kernels normalize block by block (so no full-size normalized copy is built).
     """
-    arr = as_array(q, name, (4,))
+    arr = as_array(q, name, (4,), finite=False)
     if arr.size:
+        lo, hi = _numerics.sq_norm_range(arr)
+        if lo > 0 and hi < math.inf:  # finite squared norms: finite entries (NaN fails too)
+            return arr
+        require_finite(arr, name)
         # a zero squared norm: a zero quaternion, or a subnormal one (whose squares underflow)
-        if not _numerics.sq_norm_range(arr)[0] > 0 and not arr.any(axis=-1).all():
+        if not arr.any(axis=-1).all():
             raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
-    return arr
+        return arr
+    return require_finite(arr, name)
 
 
 def unit_quaternion_floats(q: list[float], name: str = "q") -> list[float]:
