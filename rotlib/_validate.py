@@ -401,9 +401,19 @@ def axis_angle(axis: ArrayLike, angle: ArrayLike) -> tuple[F64, F64, tuple[int, 
     A zero axis is accepted only with a zero angle (the identity). No copy is
     made: the kernels normalize the axes block by block.
     """
-    k = as_array(axis, "axis", (3,))
-    theta = as_array(angle, "angle")
+    k = as_array(axis, "axis", (3,), finite=False)
+    theta = as_array(angle, "angle", finite=False)
     batch = broadcast_batch(("axis", k, 1), ("angle", theta, 0))
+    if k.size <= 12 and theta.size <= 4:  # a few rows: the same tests in Python floats
+        kl, tl = k.reshape(-1, 3).tolist(), theta.ravel().tolist()
+        if not all(math.isfinite(x) for row in kl for x in row):
+            require_finite(k, "axis")
+        if not all(math.isfinite(x) for x in tl):
+            require_finite(theta, "angle")
+        if all(any(row) for row in kl) or not any(tl):
+            return k, theta, batch
+    require_finite(k, "axis")
+    require_finite(theta, "angle")
     if k.size:
         if not _numerics.sq_norm_range(k)[0] > 0:
             zero = ~k.any(axis=-1)  # exact zeros (n2 also underflows for subnormal axes)
