@@ -23,6 +23,15 @@ F64 = NDArray[np.float64]
 TINY = 1e-150
 HUGE = 1e150
 
+Q_LO, Q_HI = 1e-290, 1e290
+"""Squared quaternion norms the quaternion kernels take as they are (no rescaling)."""
+
+
+class OutOfRange(ArithmeticError):
+    """Raised by a kernel that tests its own input range (cheaper than a separate pass) when the
+    input leaves it: the public function then validates in full (raising the named error, or
+    rescaling) and calls the plain kernel. Never reaches users."""
+
 SQRT_HALF = 0.7071067811865476  # the float nearest sqrt(1/2)
 HALF_PI = 0.5 * math.pi
 
@@ -206,7 +215,8 @@ def _orthogonality_rows(T: F64) -> F64:
     P *= T.take(_GRAM_B, axis=0)
     D = np.add.reduce(P.reshape(6, 3, n), axis=1)
     D[:3] -= 1.0
-    return np.abs(D, out=D).max(axis=0)
+    err: F64 = np.abs(D, out=D).max(axis=0)
+    return err
 
 
 def orthogonality_error(R: F64) -> F64:

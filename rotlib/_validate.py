@@ -357,7 +357,7 @@ def rotation_floats(x: object) -> list[float] | None:
     return None
 
 
-_Q_LO, _Q_HI = 1e-290, 1e290
+_Q_LO, _Q_HI = _numerics.Q_LO, _numerics.Q_HI
 
 
 def moderate_quaternion(q: F64, name: str = "q") -> F64:

@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _batch, _validate
+from . import _batch, _numerics, _validate
 from ._kernels import quaternion as _q
 from ._numerics import unit_rows as _numerics_unit
 
@@ -448,8 +448,14 @@ def to_matrix(q: ArrayLike) -> F64:
     qf = _validate.floats(q, 4)
     if qf is not None:
         return _validate.matrix(_q.to_matrix_one(_validate.moderate_quaternion_floats(qf)))
-    qa = _validate.moderate_quaternion(_validate.as_array(q, "q", (4,), finite=False), "q")
-    return _batch.dispatch(_q.to_matrix_one, _q.to_matrix, [qa], [1], (3, 3), block=_batch.MATRIX_BLOCK)
+    qa = _validate.as_array(q, "q", (4,), finite=False)
+    try:  # the kernel tests the squared norms it computes: a separate pass spared
+        return _batch.dispatch(
+            _q.to_matrix_checked_one, _q.to_matrix_checked, [qa], [1], (3, 3), block=_batch.MATRIX_BLOCK
+        )
+    except _numerics.OutOfRange:  # zero, non-finite, tiny or huge quaternions: validate in full
+        qa = _validate.moderate_quaternion(qa, "q")
+        return _batch.dispatch(_q.to_matrix_one, _q.to_matrix, [qa], [1], (3, 3), block=_batch.MATRIX_BLOCK)
 
 
 def angle_between(p: ArrayLike, q: ArrayLike) -> F64:

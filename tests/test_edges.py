@@ -435,3 +435,23 @@ def test_orthonormalize_hands_reflections_and_ill_conditioned_matrices_to_the_sv
         rl.so3.orthonormalize(np.diag([1.0, 1.0, 1e-13]).tolist())
     with pytest.raises(ValueError, match="rank-deficient"):
         rl.so3.orthonormalize(np.zeros((4, 3, 3)))
+
+
+@pytest.mark.parametrize("n", [1, 3, 100, 600, 9000])
+@pytest.mark.parametrize("where", [0, -1])
+def test_to_matrix_kernel_range_test_falls_back_to_full_validation(n, where):
+    """quaternion.to_matrix tests the squared norms in its kernel; any row out of range, in any
+    block, gets the full validation: the named error, or the rescaled rotation."""
+    rng = np.random.default_rng(n)
+    q = rng.normal(size=(n, 4))
+    ref = rl.quaternion.to_matrix(q)
+    for bad, expect in ((np.nan, "non-finite"), (np.inf, "non-finite"), (0.0, "zero quaternion")):
+        qb = q.copy()
+        qb[where] = bad
+        with pytest.raises(ValueError, match=expect):
+            rl.quaternion.to_matrix(qb)
+    for scale in (2.0**-1000, 2.0**600):  # exact scalings whose squared norms leave the range
+        qs = q.copy()
+        qs[where] *= scale
+        R = rl.quaternion.to_matrix(qs)
+        assert np.abs(R - ref).max() <= 4e-15 and R.flags.c_contiguous

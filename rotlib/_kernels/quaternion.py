@@ -6,6 +6,7 @@ Python-float twin ``*_one`` right beside it (same formula, same branches).
 
 from __future__ import annotations
 
+import contextlib
 import math
 
 import numpy as np
@@ -98,6 +99,24 @@ def to_matrix(q: F64, out: F64 | None = None) -> F64:
     return out
 
 
+def to_matrix_checked_one(q: list[float]) -> list[float]:
+    """:func:`to_matrix_one` for unvalidated floats: raises OutOfRange unless Q_LO <= |q|^2 <= Q_HI."""
+    w, x, y, z = q
+    n2 = (w * w + x * x) + (y * y + z * z)
+    if not _numerics.Q_LO <= n2 <= _numerics.Q_HI:  # NaN and inf fail too
+        raise _numerics.OutOfRange
+    return to_matrix_one(q)
+
+
+def to_matrix_checked(q: F64, out: F64 | None = None) -> F64:
+    """:func:`to_matrix` for unvalidated arrays, testing the squared norms it computes anyway."""
+    n = q.size // 4
+    if out is None:
+        out = np.empty(q.shape[:-1] + (3, 3))
+    matrix_rows(q.reshape(n, 4).T, out.reshape(n, 9), check=True)
+    return out
+
+
 # Few rows: fewer NumPy calls. With c = (w, x, y, z, -w), M[i, j] = c_i * (s c_{j+1})
 # flattened to 15 rows (0 wx 1 wy 2 wz 3 xx 4 xy 5 xz 6 yx 7 yy 8 yz 9 zx 10 zy 11 zz
 # 12 -wx 13 -wy 14 -wz), entry k of R (row-major) is M[_A[k]] + M[_B[k]] (1 - that on
@@ -110,7 +129,7 @@ FEW = 512
 """Up to this many rows :func:`matrix_rows` gathers (fewer calls); above, it computes row by row."""
 
 
-def matrix_rows(c: F64, out: F64) -> F64:
+def matrix_rows(c: F64, out: F64, check: bool = False) -> F64:
     """:func:`to_matrix_one` on component rows: ``c`` is (4, n) (rows w, x, y, z), ``out`` (n, 9).
 
     Up to :data:`FEW` rows, a dozen NumPy calls with one gather; above, the
@@ -124,13 +143,16 @@ def matrix_rows(c: F64, out: F64) -> F64:
     """
     n = c.shape[1]
     if n <= FEW:
-        return _matrix_rows_few(c, out)
+        return _matrix_rows_few(c, out, check)
     c = np.ascontiguousarray(c)
     buf = np.empty((19, n))
     t, p = buf[:9], buf[9:]  # t: the entries, row-major; p: scratch
-    sq = np.multiply(c, c, out=p[:4])
-    s = np.add(sq[0], sq[1], out=p[4])
-    s += np.add(sq[2], sq[3], out=p[5])
+    with np.errstate(over="ignore", under="ignore", invalid="ignore") if check else _NO_CONTEXT:
+        sq = np.multiply(c, c, out=p[:4])
+        s = np.add(sq[0], sq[1], out=p[4])
+        s += np.add(sq[2], sq[3], out=p[5])
+    if check:
+        _check_range(s)
     np.divide(2.0, s, out=s)
     cs = np.multiply(c[1:], s, out=p[1:4])  # x s, y s, z s
     wv = np.multiply(c[0], cs, out=p[4:7])  # wx, wy, wz
@@ -153,14 +175,27 @@ def matrix_rows(c: F64, out: F64) -> F64:
     return out
 
 
-def _matrix_rows_few(c: F64, out: F64) -> F64:
+def _check_range(s: F64) -> None:
+    if s.size and not (
+        np.minimum.reduce(s) >= _numerics.Q_LO and np.maximum.reduce(s) <= _numerics.Q_HI
+    ):  # NaN fails too
+        raise _numerics.OutOfRange
+
+
+_NO_CONTEXT = contextlib.nullcontext()
+
+
+def _matrix_rows_few(c: F64, out: F64, check: bool = False) -> F64:
     n = c.shape[1]
     ce = np.empty((5, n))
     ce[:4] = c
     np.negative(c[0], out=ce[4])
-    sq = ce[:4] * ce[:4]
-    s = sq[0] + sq[1]
-    s += sq[2] + sq[3]
+    with np.errstate(over="ignore", under="ignore", invalid="ignore") if check else _NO_CONTEXT:
+        sq = ce[:4] * ce[:4]
+        s = sq[0] + sq[1]
+        s += sq[2] + sq[3]
+    if check:
+        _check_range(s)
     np.divide(2.0, s, out=s)
     cs = ce[1:4] * s
     T = ce.take(_AB_ROW, axis=0)  # the 18 products M[_AB] = c_i * (s c_j), gathered
