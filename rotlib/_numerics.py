@@ -338,6 +338,24 @@ def half_turn_pair(angle: F64) -> tuple[F64, F64]:
     return a, b
 
 
+def half_sincos_tan(angle: F64) -> tuple[F64, F64]:
+    """:func:`half_sincos` from :func:`half_turn_pair`: the pair divided by its computed length.
+
+    Unit to an ulp like ``cos`` and ``sin`` (dividing by ``1 + tau**2`` would
+    leave two), exact at quarter turns (the table pair has length 1 to
+    rounding), and cheaper on long arrays: one ``tan`` and five cheap passes
+    against NumPy's unvectorized ``sin`` and ``cos``. On short ones the extra
+    calls cost more than they save, so :func:`half_sincos` stays there.
+    """
+    a, b = half_turn_pair(angle)
+    r = np.multiply(a, a)
+    r += b * b
+    np.sqrt(r, out=r)
+    a /= r
+    b /= r
+    return a, b
+
+
 def sincos(angle: F64) -> tuple[F64, F64]:
     """``(cos(angle), sin(angle))`` with exact 0 and +-1 at float multiples of pi/2."""
     if angle.ndim == 0:

@@ -455,3 +455,15 @@ def test_to_matrix_kernel_range_test_falls_back_to_full_validation(n, where):
         qs[where] *= scale
         R = rl.quaternion.to_matrix(qs)
         assert np.abs(R - ref).max() <= 4e-15 and R.flags.c_contiguous
+
+
+def test_half_sincos_tan_is_unit_and_matches_sin_and_cos():
+    from rotlib import _numerics
+
+    theta = np.concatenate([np.linspace(-30, 30, 20001), [1e-300, 1e300, np.pi, 3 * np.pi / 2]])
+    c, s = _numerics.half_sincos_tan(theta)
+    assert np.abs(np.hypot(c, s) - 1.0).max() <= 2.3e-16  # unit to an ulp
+    assert np.abs(c - np.cos(theta / 2)).max() <= 4e-16 and np.abs(s - np.sin(theta / 2)).max() <= 4e-16
+    c, s = _numerics.half_sincos_tan(np.array([np.pi / 2, np.pi, 3 * np.pi / 2]))
+    np.testing.assert_array_equal(c, [np.sqrt(0.5), 0.0, -np.sqrt(0.5)])
+    np.testing.assert_array_equal(s, [np.sqrt(0.5), 1.0, np.sqrt(0.5)])

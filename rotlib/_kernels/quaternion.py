@@ -420,7 +420,12 @@ def rotvec_rows(c: F64, unit: bool = True) -> F64:
     if extreme:
         bad = ~((theta >= _numerics.TINY) & (theta <= _numerics.HUGE))
         theta[bad] = 0.0  # placeholders, recomputed below
-    cw, s = _numerics.half_sincos(theta) if unit else _numerics.half_turn_pair(theta)
+    if not unit:
+        cw, s = _numerics.half_turn_pair(theta)
+    elif theta.size > FEW:
+        cw, s = _numerics.half_sincos_tan(theta)
+    else:
+        cw, s = _numerics.half_sincos(theta)
     Q[0] = cw
     if extreme:  # sin(theta / 2) / theta is 1/2 at the placeholders
         h = np.divide(s, theta, out=np.full(theta.shape, 0.5), where=theta > 0)
