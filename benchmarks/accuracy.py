@@ -444,6 +444,26 @@ def mp_quat_mean(qs, w):
     return [Q[i, k] for i in range(4)]
 
 
+def run_orthonormalize(table, rng):
+    """Nearest rotation to drifted and perturbed matrices, against the exact projection (mpmath SVD).
+
+    SciPy's column is ``Rotation.from_matrix(M).as_matrix()``, which also
+    returns the nearest rotation (by Bar-Itzhack's quaternion method).
+    """
+    for set_name, noise in [("drift 1e-12", 1e-12), ("drift 1e-6", 1e-6), ("noise 1e-2", 1e-2),
+                            ("noise 0.3", 0.3)]:
+        rl_e, sp_e, labels = [], [], []
+        for _ in range(40):
+            Mf = rl.so3.random(rng=rng) + noise * rng.standard_normal((3, 3))
+            if np.linalg.det(Mf) <= 0:
+                continue
+            ref = mp_project([[M(x) for x in row] for row in Mf])
+            rl_e.append(mat_err(rl.so3.orthonormalize(Mf), ref))
+            sp_e.append(mat_err(Rotation.from_matrix(Mf).as_matrix(), ref))
+            labels.append(f"M={Mf.tolist()}")
+        table.add("so3.orthonormalize", set_name, rl_e, sp_e, labels, "entry")
+
+
 def run_mean_align_integrate(table, rng):
     """Means, Wahba/Kabsch and integration against exact mpmath solutions of the float inputs.
 
@@ -534,6 +554,7 @@ def main(argv=None) -> int:
     run_axis_angle_sets(table, rng)
     run_euler(table, rng)
     run_slerp(table, rng)
+    run_orthonormalize(table, rng)
     run_mean_align_integrate(table, rng)
     print(f"rotlib {rl.__version__} vs SciPy {__import__('scipy').__version__}; references in "
           f"mpmath at {mp.mp.dps} digits from the exact float64 inputs\n")

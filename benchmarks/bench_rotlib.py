@@ -87,7 +87,7 @@ def machine_description() -> str:
         f"BLAS     : {blas_description()}",
         "OPENBLAS_CORETYPE = "
         + repr(os.environ.get("OPENBLAS_CORETYPE", "<not set>"))
-        + " (left as found; none of these kernels calls BLAS)",
+        + " (left as found; rotlib calls BLAS only in range tests, a matrix-vector product)",
     ]
     return "\n".join(lines)
 
