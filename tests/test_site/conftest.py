@@ -116,6 +116,10 @@ class PageRun:
         self.page.on("pageerror", lambda exc: self.errors.append(f"uncaught: {exc}"))
         self.page.on("requestfailed", self._failed)
         self.page.on("response", self._response)
+        self.pending: dict[object, str] = {}  # requests in flight (for settle)
+        self.page.on("request", lambda r: self.pending.__setitem__(r, r.url))
+        self.page.on("requestfinished", lambda r: self.pending.pop(r, None))
+        self.page.on("requestfailed", lambda r: self.pending.pop(r, None))
 
     def _route(self, route):
         from urllib.parse import urlsplit
@@ -145,6 +149,26 @@ class PageRun:
         resp = self.page.goto(f"{self.base}/{rel}", wait_until="load")
         assert resp is not None and resp.ok, f"{rel}: HTTP {resp.status if resp else 'no response'}"
         return resp
+
+    def settle(self, quiet_ms: int = 500, timeout_s: float = 90.0):
+        """Wait until no request has been in flight for ``quiet_ms`` (Playwright's "networkidle",
+        with our own count), failing with the URLs still pending after ``timeout_s``."""
+        import time
+
+        deadline = time.monotonic() + timeout_s
+        quiet_since = None
+        while time.monotonic() < deadline:
+            now = time.monotonic()
+            if self.pending:
+                quiet_since = None
+            elif quiet_since is None:
+                quiet_since = now
+            elif (now - quiet_since) * 1000 >= quiet_ms:
+                return
+            self.page.wait_for_timeout(50)
+        raise AssertionError(
+            f"requests still in flight after {timeout_s:.0f} s: {sorted(self.pending.values())[:10]}"
+        )
 
     def close(self):
         self.context.close()

@@ -174,7 +174,7 @@ def test_page_in_browser(page_run, rel):
     require_site(rel)
     page = page_run.page
     page_run.goto(rel)
-    page.wait_for_load_state("networkidle")
+    page_run.settle()
     problems: list[str] = []
 
     mathjax_version = page.evaluate(WAIT_MATHJAX_JS)
@@ -207,7 +207,7 @@ def test_page_in_browser(page_run, rel):
         page.evaluate("window.scrollTo(0, 0)")
         page.screenshot(path=str(shot), full_page=True)
 
-    page.wait_for_load_state("networkidle")
+    page_run.settle()
     if page_run.blocked:
         problems.append(f"{len(page_run.blocked)} request(s) left 127.0.0.1: {page_run.blocked[:10]}")
     if page_run.errors:
@@ -263,7 +263,7 @@ def test_accessibility_axe(page_run, rel):
     js = axe_script()
     page = page_run.page
     page_run.goto(rel)
-    page.wait_for_load_state("networkidle")
+    page_run.settle()
     page.evaluate(WAIT_MATHJAX_JS)
     page.add_script_tag(path=str(js))
     result = page.evaluate(AXE_RUN_JS)
