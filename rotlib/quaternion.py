@@ -29,6 +29,8 @@ rotation vectors", Stanford University, 2006.
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -230,9 +232,11 @@ def rotate(q: ArrayLike, v: ArrayLike) -> F64:
     r"""Rotate vectors: :math:`P_b = Q P_a Q^*` with :math:`P = (0, \mathbf p)` (slide 23).
 
     Evaluated without forming the two products, as
-    :math:`\mathbf t = 2\,\mathbf q \times \mathbf p`,
-    :math:`\mathbf p' = \mathbf p + q_0 \mathbf t + \mathbf q \times \mathbf t`,
-    which equals ``to_matrix(q) @ v``.
+    :math:`\mathbf t = \mathbf q \times \mathbf p`,
+    :math:`\mathbf p' = \mathbf p + s\,(q_0 \mathbf t + \mathbf q \times \mathbf t)`
+    with :math:`s = 2 / \lVert q\rVert^2` (for a unit quaternion the familiar
+    :math:`\mathbf p + 2 q_0 \mathbf t + 2\,\mathbf q \times \mathbf t`; the
+    factor normalizes any other), which equals ``to_matrix(q) @ v``.
 
     Parameters
     ----------
@@ -255,9 +259,14 @@ def rotate(q: ArrayLike, v: ArrayLike) -> F64:
     qf, vf = _validate.floats(q, 4), _validate.floats(v, 3)
     if qf is not None and vf is not None:
         return np.array(_q.rotate_one(_validate.unit_quaternion_floats(qf), vf))
-    qa, va = _validate.nonzero_quaternion(q), _validate.as_array(v, "v", (3,))
+    qa, va = _validate.as_array(q, "q", (4,), finite=False), _validate.as_array(v, "v", (3,))
     batch = _validate.broadcast_batch(("q", qa, 1), ("v", va, 1))
-    return _batch.dispatch(_q.rotate_one, _q.rotate, [qa, va], [1, 1], (3,), batch)
+    try:  # the kernel tests the squared norms it computes: a separate pass spared
+        checked = (_q.rotate_checked_one, partial(_q.rotate, check=True))
+        return _batch.dispatch(*checked, [qa, va], [1, 1], (3,), batch)
+    except _numerics.OutOfRange:  # zero, non-finite, tiny or huge quaternions: validate in full
+        qa = _validate.nonzero_quaternion(qa)
+        return _batch.dispatch(_q.rotate_one, _q.rotate, [qa, va], [1, 1], (3,), batch)
 
 
 def from_axis_angle(axis: ArrayLike, angle: ArrayLike) -> F64:

@@ -467,3 +467,23 @@ def test_half_sincos_tan_is_unit_and_matches_sin_and_cos():
     c, s = _numerics.half_sincos_tan(np.array([np.pi / 2, np.pi, 3 * np.pi / 2]))
     np.testing.assert_array_equal(c, [np.sqrt(0.5), 0.0, -np.sqrt(0.5)])
     np.testing.assert_array_equal(s, [np.sqrt(0.5), 1.0, np.sqrt(0.5)])
+
+
+@pytest.mark.parametrize("n", [1, 3, 100, 3000])
+@pytest.mark.parametrize("where", [0, -1])
+def test_rotate_kernel_range_test_falls_back_to_full_validation(n, where):
+    """quaternion.rotate folds the normalization into one factor and tests the squared norms in its
+    kernel; a row out of range, in any block, gets the named error or the rescaled result."""
+    rng = np.random.default_rng(n)
+    q, v = rng.normal(size=(n, 4)), rng.normal(size=(n, 3))
+    ref = rl.quaternion.rotate(q, v)
+    np.testing.assert_allclose(ref, np.einsum("nij,nj->ni", rl.quaternion.to_matrix(q), v), atol=1e-14)
+    for bad, expect in ((np.nan, "non-finite"), (np.inf, "non-finite"), (0.0, "zero quaternion")):
+        qb = q.copy()
+        qb[where] = bad
+        with pytest.raises(ValueError, match=expect):
+            rl.quaternion.rotate(qb, v)
+    for scale in (2.0**-1000, 2.0**600):
+        qs = q.copy()
+        qs[where] *= scale
+        assert np.abs(rl.quaternion.rotate(qs, v) - ref).max() <= 4e-15

@@ -281,31 +281,66 @@ def from_matrix(R: F64, out: F64 | None = None) -> F64:
 
 
 def rotate_one(q: list[float], v: list[float]) -> list[float]:
-    """v' = v + w t + u x t with t = 2 u x v, (w, u) the normalized non-zero ``q``."""
-    w, ux, uy, uz = _numerics.unit_floats(q) or q
+    """v' = v + s (w t + u x t) with t = u x v and s = 2 / |q|^2 (see :func:`rotate`), non-zero ``q``."""
+    w, ux, uy, uz = q
+    n2 = (w * w + ux * ux) + (uy * uy + uz * uz)
+    if not _numerics.Q_LO <= n2 <= _numerics.Q_HI:
+        w, ux, uy, uz = _numerics.unit_floats(q) or q
+        n2 = (w * w + ux * ux) + (uy * uy + uz * uz)
+    s = 2.0 / n2
     vx, vy, vz = v
-    tx = 2.0 * (uy * vz - uz * vy)
-    ty = 2.0 * (uz * vx - ux * vz)
-    tz = 2.0 * (ux * vy - uy * vx)
+    tx = uy * vz - uz * vy
+    ty = uz * vx - ux * vz
+    tz = ux * vy - uy * vx
     return [
-        vx + w * tx + (uy * tz - uz * ty),
-        vy + w * ty + (uz * tx - ux * tz),
-        vz + w * tz + (ux * ty - uy * tx),
+        vx + (w * tx + (uy * tz - uz * ty)) * s,
+        vy + (w * ty + (uz * tx - ux * tz)) * s,
+        vz + (w * tz + (ux * ty - uy * tx)) * s,
     ]
 
 
-def rotate(q: F64, v: F64, out: F64 | None = None) -> F64:
-    q, _ = _numerics.unit_rows(q)
+def rotate(q: F64, v: F64, out: F64 | None = None, check: bool = False) -> F64:
+    r""":func:`rotate_one` on arrays, with the normalization folded into one factor.
+
+    For a non-zero :math:`q = (w, \mathbf u)` and :math:`s = 2 / \lVert q\rVert^2`,
+
+    .. math:: \mathbf v' = \mathbf v + s\,\bigl(w\,\mathbf t + \mathbf u \times \mathbf t\bigr),
+              \qquad \mathbf t = \mathbf u \times \mathbf v,
+
+    :func:`rotate_one`'s formula for the unit quaternion :math:`q / \lVert q\rVert`
+    (both terms are quadratic in q), without dividing q. Squared norms outside
+    [Q_LO, Q_HI] (tiny, huge, zero or non-finite q) raise OutOfRange when
+    ``check`` is set, and are normalized first, exactly scaled, otherwise.
+    """
+    n2 = _numerics.sq_norm(q)
+    lo, hi = (np.minimum.reduce(n2, axis=None), np.maximum.reduce(n2, axis=None)) if n2.size else (1.0, 1.0)
+    if not (lo >= _numerics.Q_LO and hi <= _numerics.Q_HI):  # NaN fails too
+        if check:
+            raise _numerics.OutOfRange
+        q, _ = _numerics.unit_rows(q)
+        n2 = _numerics.sq_norm(q)
+    s = np.divide(2.0, n2, out=n2)
     w, ux, uy, uz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
-    tx = 2.0 * (uy * vz - uz * vy)
-    ty = 2.0 * (uz * vx - ux * vz)
-    tz = 2.0 * (ux * vy - uy * vx)
+    tx = uy * vz - uz * vy
+    ty = uz * vx - ux * vz
+    tz = ux * vy - uy * vx
     r = np.empty(_numerics.batch_shape(q.shape[:-1], v.shape[:-1]) + (3,)) if out is None else out
-    r[..., 0] = vx + w * tx + (uy * tz - uz * ty)
-    r[..., 1] = vy + w * ty + (uz * tx - ux * tz)
-    r[..., 2] = vz + w * tz + (ux * ty - uy * tx)
+    for i, (t, c) in enumerate(((tx, uy * tz - uz * ty), (ty, uz * tx - ux * tz), (tz, ux * ty - uy * tx))):
+        t *= w
+        t += c
+        t *= s
+        np.add(v[..., i], t, out=r[..., i])
     return r
+
+
+def rotate_checked_one(q: list[float], v: list[float]) -> list[float]:
+    """:func:`rotate_one` for unvalidated floats: raises OutOfRange unless Q_LO <= |q|^2 <= Q_HI."""
+    w, x, y, z = q
+    n2 = (w * w + x * x) + (y * y + z * z)
+    if not _numerics.Q_LO <= n2 <= _numerics.Q_HI:
+        raise _numerics.OutOfRange
+    return rotate_one(q, v)
 
 
 # ---------------------------------------------------------------------------
