@@ -360,8 +360,13 @@ def from_rotvec(rotvec: ArrayLike) -> F64:
     vf = _validate.floats(rotvec, 3)
     if vf is not None:
         return np.array(_q.from_rotvec_one(_validate.finite_norm_floats(vf, "rotvec")))
-    v = _validate.finite_norms(_validate.as_array(rotvec, "rotvec", (3,)), "rotvec")
-    return _batch.dispatch(_q.from_rotvec_one, _q.from_rotvec, [v], [1], (4,))
+    v = _validate.as_array(rotvec, "rotvec", (3,), finite=False)
+    try:  # the kernel tests the norms it computes: they prove the entries finite
+        checked = (_q.from_rotvec_checked_one, partial(_q.from_rotvec, check=True))
+        return _batch.dispatch(*checked, [v], [1], (4,))
+    except _numerics.OutOfRange:  # zero, tiny, huge or non-finite vectors: validate in full
+        v = _validate.finite_norms(_validate.require_finite(v, "rotvec"), "rotvec")
+        return _batch.dispatch(_q.from_rotvec_one, _q.from_rotvec, [v], [1], (4,))
 
 
 def to_rotvec(q: ArrayLike) -> F64:

@@ -487,3 +487,32 @@ def test_rotate_kernel_range_test_falls_back_to_full_validation(n, where):
         qs = q.copy()
         qs[where] *= scale
         assert np.abs(rl.quaternion.rotate(qs, v) - ref).max() <= 4e-15
+
+
+@pytest.mark.parametrize("n", [1, 3, 100, 3000, 9000])
+@pytest.mark.parametrize("where", [0, -1])
+def test_rotvec_kernels_range_test_falls_back_to_full_validation(n, where):
+    """exp and from_rotvec test the norms they compute in the kernel; a zero, tiny, huge or
+    non-finite vector in any row or block gets the full validation (a named error or the exact
+    extreme-scale path)."""
+    rng = np.random.default_rng(n)
+    v = rng.normal(size=(n, 3))
+    R, q = rl.axis_angle.exp(v), rl.quaternion.from_rotvec(v)
+    for bad in (np.nan, np.inf):
+        vb = v.copy()
+        vb[where, 1] = bad
+        for f in (rl.axis_angle.exp, rl.quaternion.from_rotvec):
+            with pytest.raises(ValueError, match="non-finite"):
+                f(vb)
+    vb = v.copy()
+    vb[where] = 1.5e308  # each entry finite, the length (2.6e308) not
+    for f in (rl.axis_angle.exp, rl.quaternion.from_rotvec):
+        with pytest.raises(ValueError, match="overflows"):
+            f(vb)
+    vz = v.copy()
+    vz[where] = 0.0
+    np.testing.assert_array_equal(rl.axis_angle.exp(vz)[where], np.eye(3))
+    np.testing.assert_array_equal(rl.quaternion.from_rotvec(vz)[where], [1.0, 0.0, 0.0, 0.0])
+    keep = np.arange(n) != (where % n)
+    assert np.array_equal(rl.axis_angle.exp(vz)[keep], R[keep])
+    assert np.array_equal(rl.quaternion.from_rotvec(vz)[keep], q[keep])

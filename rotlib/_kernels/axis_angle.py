@@ -22,12 +22,20 @@ def exp_one(v: list[float]) -> list[float]:
     return _q.to_matrix_one(_q.from_rotvec_one(v))
 
 
-def exp(v: F64, out: F64 | None = None) -> F64:
-    """exp on arrays: the quaternion rows of the vectors straight into the matrix rows."""
+def exp_checked_one(v: list[float]) -> list[float]:
+    """:func:`exp_one` for unvalidated floats (OutOfRange as :func:`_q.from_rotvec_checked_one`)."""
+    return _q.to_matrix_one(_q.from_rotvec_checked_one(v))
+
+
+def exp(v: F64, out: F64 | None = None, check: bool = False) -> F64:
+    """exp on arrays: the quaternion rows of the vectors straight into the matrix rows.
+
+    ``check``: as :func:`rotlib._kernels.quaternion.from_rotvec`.
+    """
     n = v.size // 3
     if out is None:
         out = np.empty(v.shape[:-1] + (3, 3))
-    _q.matrix_rows(_q.rotvec_rows(v.reshape(n, 3).T, unit=False), out.reshape(n, 9))
+    _q.matrix_rows(_q.rotvec_rows(v.reshape(n, 3).T, unit=False, check=check), out.reshape(n, 9))
     return out
 
 

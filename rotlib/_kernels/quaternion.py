@@ -427,15 +427,30 @@ def from_rotvec_one(v: list[float]) -> list[float]:
     return from_axis_angle_one(v, math.hypot(*v))
 
 
-def from_rotvec(v: F64, out: F64 | None = None) -> F64:
-    """:func:`from_rotvec_one` on arrays (..., 3) of vectors with finite norms."""
+def from_rotvec_checked_one(v: list[float]) -> list[float]:
+    """:func:`from_rotvec_one` for unvalidated floats: OutOfRange unless TINY <= |v| <= HUGE."""
+    x, y, z = v
+    if not _T2_LO <= (x * x + y * y) + z * z <= _T2_HI:  # NaN and inf fail too
+        raise _numerics.OutOfRange
+    return from_rotvec_one(v)
+
+
+_T2_LO, _T2_HI = _numerics.TINY**2, _numerics.HUGE**2
+
+
+def from_rotvec(v: F64, out: F64 | None = None, check: bool = False) -> F64:
+    """:func:`from_rotvec_one` on arrays (..., 3) of vectors with finite norms.
+
+    ``check``: the input is unvalidated; raise OutOfRange unless every norm is
+    in [TINY, HUGE] (which proves the entries finite).
+    """
     n = v.size // 3
     q = np.empty(v.shape[:-1] + (4,)) if out is None else out
-    q.reshape(n, 4).T[...] = rotvec_rows(v.reshape(n, 3).T)
+    q.reshape(n, 4).T[...] = rotvec_rows(v.reshape(n, 3).T, check=check)
     return q
 
 
-def rotvec_rows(c: F64, unit: bool = True) -> F64:
+def rotvec_rows(c: F64, unit: bool = True, check: bool = False) -> F64:
     """:func:`from_rotvec_one` on component rows: (3, n) rows x, y, z in, (4, n) rows w, x, y, z out.
 
     ``unit=False`` returns the same quaternions scaled by a positive factor per
@@ -452,6 +467,8 @@ def rotvec_rows(c: F64, unit: bool = True) -> F64:
     if theta.size == 0:
         return Q
     extreme = not (np.minimum.reduce(theta) >= _numerics.TINY and np.maximum.reduce(theta) <= _numerics.HUGE)
+    if extreme and check:
+        raise _numerics.OutOfRange
     if extreme:
         bad = ~((theta >= _numerics.TINY) & (theta <= _numerics.HUGE))
         theta[bad] = 0.0  # placeholders, recomputed below
