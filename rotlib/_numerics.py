@@ -187,26 +187,33 @@ FEW_MATRICES = 256
 
 
 def orthogonality_and_det(R: F64) -> tuple[F64, F64]:
-    """:func:`orthogonality_error` and :func:`det3` of the same matrices, in one pass for few."""
+    """:func:`orthogonality_error` and :func:`det3` of the same matrices, in one pass for few.
+
+    For at most :data:`FEW_MATRICES` matrices, the 18 products of the six
+    column dot products and the 6 of the first row's cofactors are one gather
+    and one multiply on transposed rows; the determinant is then det3's
+    arithmetic, :math:`(T_0 C_0 - T_1 C_1) + T_2 C_2`, bit for bit.
+    """
     n = R.size // 9
     if not 0 < n <= FEW_MATRICES:
         return orthogonality_error(R), det3(R)
     T = np.ascontiguousarray(R.reshape(n, 9).T)
-    # det3's arithmetic on rows: cofactors of the first row, then (T0 C0 - T1 C1) + T2 C2
-    C = T.take(_COF_A, axis=0)
-    C *= T.take(_COF_B, axis=0)
-    Y = T.take(_COF_C, axis=0)
-    Y *= T.take(_COF_D, axis=0)
-    C -= Y
+    P = T.take(_ALL_A, axis=0)
+    P *= T.take(_ALL_B, axis=0)
+    D = np.add.reduce(P[:18].reshape(6, 3, n), axis=1)
+    D[:3] -= 1.0
+    err = np.abs(D, out=D).max(axis=0)
+    C = np.subtract(P[18::2], P[19::2], out=P[18::2])  # cofactors b1c2 - b2c1, b0c2 - b2c0, b0c1 - b1c0
     C *= T[:3]
     det = np.subtract(C[0], C[1], out=C[0])
     det += C[2]
-    err = _orthogonality_rows(T)
-    return np.where(np.isnan(err), np.inf, err).reshape(R.shape[:-2]), det.reshape(R.shape[:-2])
+    shape = R.shape[:-2]
+    return np.where(np.isnan(err), np.inf, err).reshape(shape), det.reshape(shape)
 
 
-_COF_A, _COF_B = np.array([4, 3, 3]), np.array([8, 8, 7])  # b1 c2, b0 c2, b0 c1
-_COF_C, _COF_D = np.array([5, 5, 4]), np.array([7, 6, 6])  # b2 c1, b2 c0, b1 c0
+# the cofactor products b1 c2, b2 c1, b0 c2, b2 c0, b0 c1, b1 c0 of rows b = R[1], c = R[2]
+_ALL_A = np.concatenate([np.array([0, 3, 6, 1, 4, 7, 2, 5, 8, 0, 3, 6, 0, 3, 6, 1, 4, 7]), [4, 5, 3, 5, 3, 4]])
+_ALL_B = np.concatenate([np.array([0, 3, 6, 1, 4, 7, 2, 5, 8, 1, 4, 7, 2, 5, 8, 2, 5, 8]), [8, 7, 8, 6, 7, 6]])
 
 
 def _orthogonality_rows(T: F64) -> F64:

@@ -181,7 +181,12 @@ BLOCK_CHECK = 4096
 
 
 def check_rotations(arr: F64, name: str, tol: float) -> F64:
-    """Raise unless the float64 (..., 3, 3) array ``arr`` holds rotations; return it."""
+    """Raise unless the float64 (..., 3, 3) array ``arr`` holds rotations; return it.
+
+    ``arr`` need not have been tested for finiteness: a NaN or infinite entry
+    fails the rotation test, and before the error is worded, the finiteness
+    test runs, so such input gets :func:`require_finite`'s message.
+    """
     if arr.size <= 36:  # a few matrices: the same test in Python floats is cheaper
         if all(_numerics.is_rotation_floats(r, tol) for r in arr.reshape(-1, 9).tolist()):
             return arr
@@ -196,13 +201,14 @@ def check_rotations(arr: F64, name: str, tol: float) -> F64:
             return arr
     problem = rotation_problem(arr, tol)
     if problem is not None:
+        require_finite(arr, name)
         raise ValueError(f"{name} {problem}")
     return arr
 
 
 def as_rotation_matrix(R: ArrayLike, name: str = "R", atol: float | None = None) -> F64:
     """Validate a (batch of) rotation matrices under the tolerance rule; return float64."""
-    arr = as_array(R, name, (3, 3))
+    arr = as_array(R, name, (3, 3), finite=False)  # the rotation test proves finiteness
     tol = rotation_tolerance(R if isinstance(R, np.ndarray) else None) if atol is None else atol
     return check_rotations(arr, name, tol)
 
@@ -214,7 +220,7 @@ def rotation_input(R: ArrayLike, name: str = "R") -> tuple[list[float] | None, F
     that fails that check, gets the full check, which raises with the
     diagnosis.
     """
-    arr = as_array(R, name, (3, 3))
+    arr = as_array(R, name, (3, 3), finite=False)  # the rotation test proves finiteness
     tol = rotation_tolerance(R if isinstance(R, np.ndarray) else None)
     if arr.ndim == 2:
         r = arr.ravel().tolist()
