@@ -212,8 +212,8 @@ def orthogonality_and_det(R: F64) -> tuple[F64, F64]:
 
 
 # the cofactor products b1 c2, b2 c1, b0 c2, b2 c0, b0 c1, b1 c0 of rows b = R[1], c = R[2]
-_ALL_A = np.concatenate([np.array([0, 3, 6, 1, 4, 7, 2, 5, 8, 0, 3, 6, 0, 3, 6, 1, 4, 7]), [4, 5, 3, 5, 3, 4]])
-_ALL_B = np.concatenate([np.array([0, 3, 6, 1, 4, 7, 2, 5, 8, 1, 4, 7, 2, 5, 8, 2, 5, 8]), [8, 7, 8, 6, 7, 6]])
+_ALL_A = np.concatenate([_GRAM_A, [4, 5, 3, 5, 3, 4]])
+_ALL_B = np.concatenate([_GRAM_B, [8, 7, 8, 6, 7, 6]])
 
 
 def _orthogonality_rows(T: F64) -> F64:
