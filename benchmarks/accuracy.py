@@ -471,8 +471,12 @@ def run_mean_align_integrate(table, rng):
     (one whose result is exact for inputs perturbed by a few ulps) has errors up
     to about eps / gap, where gap is the relative spectral gap of the summed
     matrix (small for widely spread rotations or nearly collinear vectors), and
-    integrating n steps of a constant rate accumulates the rounding of omega * dt
-    n times. Rows above the 2e-15 target here are that, at SciPy's level.
+    integrating n steps of a constant rate multiplies the same rounded increment
+    quaternion n times: its scalar part (about 1) is rounded by up to eps/2, which
+    tilts its angle by about |theta| eps / 2, and n identical increments add that
+    coherently (1000 steps of |theta| ~ 0.016 rad: ~2e-15, whatever the product
+    order; SciPy's smaller figure there is the luck of the rounding direction).
+    The rows above the 2e-15 target are that floor of float increments.
     """
     for set_name, spread in [("clusters, spread 1e-8 rad", 1e-8), ("clusters, spread 0.1 rad", 0.1),
                              ("clusters, spread 1 rad", 1.0)]:
