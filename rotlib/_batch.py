@@ -15,7 +15,8 @@ module chooses between them, and between one call and a call per block:
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from types import MappingProxyType
 from typing import Any, cast
 
 import numpy as np
@@ -37,6 +38,13 @@ temporaries, so blocks four times as long stay within 1.3x the output in memory 
 spend less time in per-call overhead."""
 
 
+_NO_KW: Mapping[str, Any] = MappingProxyType({})
+"""No keyword arguments for the kernels (``kw`` of :func:`small`, :func:`blockwise`, ``_dispatch``)."""
+
+_CHECK: Mapping[str, Any] = MappingProxyType({"check": True})
+"""The keyword that makes a kernel test its own input range (see :func:`dispatch_checked`)."""
+
+
 def rows(a: F64, t: int, batch: tuple[int, ...]) -> list[list[float]]:
     """The rows of a validated array as Python floats, broadcast to ``batch``."""
     tail = a.shape[a.ndim - t :]
@@ -52,12 +60,13 @@ def small(
     tails: Sequence[int],
     batch: tuple[int, ...],
     out_tails: tuple[int, ...] | list[tuple[int, ...]],
+    kw: Mapping[str, Any] = _NO_KW,
 ) -> Any:
     """Apply a Python-float kernel row by row to a batch of at most :data:`SMALL` rotations."""
     cols: list[list[Any]] = [rows(a, t, batch) for a, t in zip(arrays, tails, strict=True)]
     # an input without trailing dimensions (an angle, t) reaches the kernel as a float
     cols = [[r[0] for r in c] if t == 0 else c for c, t in zip(cols, tails, strict=True)]
-    results = [kernel(*r) for r in zip(*cols, strict=True)]
+    results = [kernel(*r, **kw) for r in zip(*cols, strict=True)]
     if isinstance(out_tails, list):
         return tuple(
             np.array([res[i] for res in results], dtype=np.float64).reshape(batch + tail)
@@ -74,6 +83,7 @@ def blockwise(
     out_tails: tuple[int, ...] | list[tuple[int, ...]],
     block: int | None = None,
     out_dtypes: list[type] | None = None,
+    kw: Mapping[str, Any] = _NO_KW,
 ) -> Any:
     """Apply an array kernel to a large batch block by block, so temporaries stay in cache.
 
@@ -96,7 +106,7 @@ def blockwise(
     ]
     for s in range(0, n, size):
         o = tuple(x[s : s + size] for x in outs)
-        kernel(*(f[s : s + size] for f in flat), out=o if multi else o[0])
+        kernel(*(f[s : s + size] for f in flat), out=o if multi else o[0], **kw)
     shaped = [o.reshape(batch + o.shape[1:]) for o in outs]
     return tuple(shaped) if multi else shaped[0]
 
@@ -129,6 +139,7 @@ def _dispatch(
     batch: tuple[int, ...] | None = None,
     out_dtypes: list[type] | None = None,
     block: int | None = None,
+    kw: Mapping[str, Any] = _NO_KW,
 ) -> Any:
     if batch is None:
         if len(arrays) == 1:  # the common case, without NumPy's broadcast machinery
@@ -138,13 +149,39 @@ def _dispatch(
             batch = _numerics.batch_shape(*heads)
     n = math.prod(batch)
     if 0 < n <= SMALL:
-        return small(one, arrays, tails, batch, out_tails)
+        return small(one, arrays, tails, batch, out_tails, kw)
     if block is None:
         # one float out per rotation (an angle): smaller blocks keep the temporaries below the output
         block = BLOCK // 2 if not isinstance(out_tails, list) and math.prod(out_tails) <= 1 else BLOCK
     if n <= max(block, BLOCK):
-        return many(*arrays)
-    return blockwise(many, arrays, tails, batch, out_tails, block, out_dtypes)
+        return many(*arrays, **kw)
+    return blockwise(many, arrays, tails, batch, out_tails, block, out_dtypes, kw)
+
+
+def dispatch_checked(
+    one: Callable[..., Any],
+    many: Callable[..., Any],
+    arrays: Sequence[F64],
+    tails: Sequence[int],
+    out_tails: tuple[int, ...],
+    validate: Callable[[Sequence[F64]], Sequence[F64]],
+    batch: tuple[int, ...] | None = None,
+    block: int | None = None,
+) -> F64:
+    """:func:`dispatch` on inputs not yet validated in full, for kernels that test their own range.
+
+    ``one`` and ``many`` take ``check=True``: they then raise
+    :class:`rotlib._numerics.OutOfRange` when the norms they compute anyway
+    leave the range they take as they are (which also proves the inputs
+    finite), sparing a separate validation pass. Only then does ``validate``
+    run on ``arrays`` (raising the named error, or returning arrays the plain
+    kernels handle, e.g. rescaled), and the kernels run again without the check.
+    """
+    try:
+        return cast(F64, _dispatch(one, many, arrays, tails, out_tails, batch, block=block, kw=_CHECK))
+    except _numerics.OutOfRange:
+        return dispatch(one, many, validate(arrays), tails, out_tails, batch, block)
+
 
 
 def dispatch_pair(

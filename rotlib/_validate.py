@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -95,6 +96,24 @@ def finite_norms(v: F64, name: str) -> F64:
     if v.size and np.abs(v).max() > _NORM_LIMIT and not np.isfinite(_numerics.norm(v)).all():
         raise ValueError(f"{name} has a vector whose length overflows float64 (above 1.8e308)")
     return v
+
+
+# The full validations for rotlib._batch.dispatch_checked, run only when a kernel's range test fails.
+
+
+def rotvecs(arrays: Sequence[F64]) -> list[F64]:
+    """``[rotvec]``: finite entries and finite lengths."""
+    return [finite_norms(require_finite(arrays[0], "rotvec"), "rotvec")]
+
+
+def moderate_quaternions(arrays: Sequence[F64]) -> list[F64]:
+    """``[q]``: :func:`moderate_quaternion` (a named error, or tiny and huge rows rescaled)."""
+    return [moderate_quaternion(arrays[0], "q")]
+
+
+def quaternions_and_vectors(arrays: Sequence[F64]) -> list[F64]:
+    """``[q, v]``: :func:`nonzero_quaternion` for ``q``; ``v`` was validated in full already."""
+    return [nonzero_quaternion(arrays[0]), arrays[1]]
 
 
 def finite_norm_floats(v: list[float], name: str) -> list[float]:

@@ -34,12 +34,11 @@ K. M. Lynch and F. C. Park, *Modern Robotics*, 2017, section 3.2.3.
 from __future__ import annotations
 
 import math
-from functools import partial
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _batch, _numerics, _validate
+from . import _batch, _validate
 from ._kernels import axis_angle as _aa
 
 __all__ = ["to_matrix", "from_matrix", "exp", "log"]
@@ -138,12 +137,9 @@ def exp(rotvec: ArrayLike) -> F64:
     if vf is not None:
         return _validate.matrix(_aa.exp_one(_validate.finite_norm_floats(vf, "rotvec")))
     v = _validate.as_array(rotvec, "rotvec", (3,), finite=False)
-    try:  # the kernel tests the norms it computes: they prove the entries finite
-        checked = (_aa.exp_checked_one, partial(_aa.exp, check=True))
-        return _batch.dispatch(*checked, [v], [1], (3, 3), block=_batch.MATRIX_BLOCK)
-    except _numerics.OutOfRange:  # zero, tiny, huge or non-finite vectors: validate in full
-        v = _validate.finite_norms(_validate.require_finite(v, "rotvec"), "rotvec")
-        return _batch.dispatch(_aa.exp_one, _aa.exp, [v], [1], (3, 3), block=_batch.MATRIX_BLOCK)
+    return _batch.dispatch_checked(  # zero, tiny, huge or non-finite vectors: validated in full
+        _aa.exp_one, _aa.exp, [v], [1], (3, 3), _validate.rotvecs, block=_batch.MATRIX_BLOCK
+    )
 
 
 def log(R: ArrayLike) -> F64:

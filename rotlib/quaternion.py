@@ -29,12 +29,10 @@ rotation vectors", Stanford University, 2006.
 
 from __future__ import annotations
 
-from functools import partial
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _batch, _numerics, _validate
+from . import _batch, _validate
 from ._kernels import quaternion as _q
 from ._numerics import unit_rows as _numerics_unit
 
@@ -261,12 +259,9 @@ def rotate(q: ArrayLike, v: ArrayLike) -> F64:
         return np.array(_q.rotate_one(_validate.unit_quaternion_floats(qf), vf))
     qa, va = _validate.as_array(q, "q", (4,), finite=False), _validate.as_array(v, "v", (3,))
     batch = _validate.broadcast_batch(("q", qa, 1), ("v", va, 1))
-    try:  # the kernel tests the squared norms it computes: a separate pass spared
-        checked = (_q.rotate_checked_one, partial(_q.rotate, check=True))
-        return _batch.dispatch(*checked, [qa, va], [1, 1], (3,), batch)
-    except _numerics.OutOfRange:  # zero, non-finite, tiny or huge quaternions: validate in full
-        qa = _validate.nonzero_quaternion(qa)
-        return _batch.dispatch(_q.rotate_one, _q.rotate, [qa, va], [1, 1], (3,), batch)
+    return _batch.dispatch_checked(  # zero, non-finite, tiny or huge q: validated in full
+        _q.rotate_one, _q.rotate, [qa, va], [1, 1], (3,), _validate.quaternions_and_vectors, batch
+    )
 
 
 def from_axis_angle(axis: ArrayLike, angle: ArrayLike) -> F64:
@@ -361,12 +356,8 @@ def from_rotvec(rotvec: ArrayLike) -> F64:
     if vf is not None:
         return np.array(_q.from_rotvec_one(_validate.finite_norm_floats(vf, "rotvec")))
     v = _validate.as_array(rotvec, "rotvec", (3,), finite=False)
-    try:  # the kernel tests the norms it computes: they prove the entries finite
-        checked = (_q.from_rotvec_checked_one, partial(_q.from_rotvec, check=True))
-        return _batch.dispatch(*checked, [v], [1], (4,))
-    except _numerics.OutOfRange:  # zero, tiny, huge or non-finite vectors: validate in full
-        v = _validate.finite_norms(_validate.require_finite(v, "rotvec"), "rotvec")
-        return _batch.dispatch(_q.from_rotvec_one, _q.from_rotvec, [v], [1], (4,))
+    # zero, tiny, huge or non-finite vectors: validated in full
+    return _batch.dispatch_checked(_q.from_rotvec_one, _q.from_rotvec, [v], [1], (4,), _validate.rotvecs)
 
 
 def to_rotvec(q: ArrayLike) -> F64:
@@ -463,13 +454,10 @@ def to_matrix(q: ArrayLike) -> F64:
     if qf is not None:
         return _validate.matrix(_q.to_matrix_one(_validate.moderate_quaternion_floats(qf)))
     qa = _validate.as_array(q, "q", (4,), finite=False)
-    try:  # the kernel tests the squared norms it computes: a separate pass spared
-        return _batch.dispatch(
-            _q.to_matrix_checked_one, _q.to_matrix_checked, [qa], [1], (3, 3), block=_batch.MATRIX_BLOCK
-        )
-    except _numerics.OutOfRange:  # zero, non-finite, tiny or huge quaternions: validate in full
-        qa = _validate.moderate_quaternion(qa, "q")
-        return _batch.dispatch(_q.to_matrix_one, _q.to_matrix, [qa], [1], (3, 3), block=_batch.MATRIX_BLOCK)
+    return _batch.dispatch_checked(  # zero, non-finite, tiny or huge q: validated in full
+        _q.to_matrix_one, _q.to_matrix, [qa], [1], (3, 3), _validate.moderate_quaternions,
+        block=_batch.MATRIX_BLOCK,
+    )
 
 
 def angle_between(p: ArrayLike, q: ArrayLike) -> F64:

@@ -60,7 +60,7 @@ TABLE = {
     "interpolate.nlerp": lambda g, n: (_quats(g, n), _quats(g, n), g.uniform(0, 1, n)),
 }
 
-_FAST_MARKERS = {"dispatch", "floats", "floats33", "rotation_floats", "_single"}
+_FAST_MARKERS = {"dispatch", "dispatch_checked", "floats", "floats33", "rotation_floats", "_single"}
 
 
 def _fast_path_functions() -> set[str]:

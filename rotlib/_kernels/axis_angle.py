@@ -18,13 +18,8 @@ from . import quaternion as _q
 F64 = NDArray[np.float64]
 
 
-def exp_one(v: list[float]) -> list[float]:
-    return _q.to_matrix_one(_q.from_rotvec_one(v))
-
-
-def exp_checked_one(v: list[float]) -> list[float]:
-    """:func:`exp_one` for unvalidated floats (OutOfRange as :func:`_q.from_rotvec_checked_one`)."""
-    return _q.to_matrix_one(_q.from_rotvec_checked_one(v))
+def exp_one(v: list[float], check: bool = False) -> list[float]:
+    return _q.to_matrix_one(_q.from_rotvec_one(v, check))
 
 
 def exp(v: F64, out: F64 | None = None, check: bool = False) -> F64:

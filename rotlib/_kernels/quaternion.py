@@ -66,7 +66,7 @@ def canonical(q: F64) -> F64:
 # Quaternion -> matrix, with the normalization folded in
 # ---------------------------------------------------------------------------
 
-def to_matrix_one(q: list[float]) -> list[float]:
+def to_matrix_one(q: list[float], check: bool = False) -> list[float]:
     r"""Row-major matrix of a non-zero quaternion of moderate scale (not necessarily unit).
 
     .. math:: R = I + s \begin{pmatrix} -(y^2 + z^2) & xy - wz & xz + wy \\
@@ -76,9 +76,13 @@ def to_matrix_one(q: list[float]) -> list[float]:
     The normalization folds into the one factor :math:`s`; with
     :math:`n^2 = (w^2 + x^2) + (y^2 + z^2)` summed in that order, exact
     quarter turns (components equal in magnitude) give exact zeros and ones.
+    ``check``: the input is unvalidated; raise OutOfRange unless Q_LO <= n^2 <= Q_HI.
     """
     w, x, y, z = q
-    s = 2.0 / ((w * w + x * x) + (y * y + z * z))
+    n2 = (w * w + x * x) + (y * y + z * z)
+    if check and not _numerics.Q_LO <= n2 <= _numerics.Q_HI:  # NaN and inf fail too
+        raise _numerics.OutOfRange
+    s = 2.0 / n2
     xs, ys, zs = x * s, y * s, z * s
     wx, wy, wz = w * xs, w * ys, w * zs
     xx, xy, xz = x * xs, x * ys, x * zs
@@ -90,30 +94,15 @@ def to_matrix_one(q: list[float]) -> list[float]:
     ]
 
 
-def to_matrix(q: F64, out: F64 | None = None) -> F64:
-    """:func:`to_matrix_one` on arrays: (..., 4) non-zero quaternions of moderate scale."""
+def to_matrix(q: F64, out: F64 | None = None, check: bool = False) -> F64:
+    """:func:`to_matrix_one` on arrays: (..., 4) non-zero quaternions of moderate scale.
+
+    ``check``: as :func:`to_matrix_one`, on the squared norms the kernel computes anyway.
+    """
     n = q.size // 4
     if out is None:
         out = np.empty(q.shape[:-1] + (3, 3))
-    matrix_rows(q.reshape(n, 4).T, out.reshape(n, 9))
-    return out
-
-
-def to_matrix_checked_one(q: list[float]) -> list[float]:
-    """:func:`to_matrix_one` for unvalidated floats: raises OutOfRange unless Q_LO <= |q|^2 <= Q_HI."""
-    w, x, y, z = q
-    n2 = (w * w + x * x) + (y * y + z * z)
-    if not _numerics.Q_LO <= n2 <= _numerics.Q_HI:  # NaN and inf fail too
-        raise _numerics.OutOfRange
-    return to_matrix_one(q)
-
-
-def to_matrix_checked(q: F64, out: F64 | None = None) -> F64:
-    """:func:`to_matrix` for unvalidated arrays, testing the squared norms it computes anyway."""
-    n = q.size // 4
-    if out is None:
-        out = np.empty(q.shape[:-1] + (3, 3))
-    matrix_rows(q.reshape(n, 4).T, out.reshape(n, 9), check=True)
+    matrix_rows(q.reshape(n, 4).T, out.reshape(n, 9), check=check)
     return out
 
 
@@ -280,11 +269,16 @@ def from_matrix(R: F64, out: F64 | None = None) -> F64:
 # ---------------------------------------------------------------------------
 
 
-def rotate_one(q: list[float], v: list[float]) -> list[float]:
-    """v' = v + s (w t + u x t) with t = u x v and s = 2 / |q|^2 (see :func:`rotate`), non-zero ``q``."""
+def rotate_one(q: list[float], v: list[float], check: bool = False) -> list[float]:
+    """v' = v + s (w t + u x t) with t = u x v and s = 2 / |q|^2 (see :func:`rotate`), non-zero ``q``.
+
+    ``check``: the input is unvalidated; raise OutOfRange unless Q_LO <= |q|^2 <= Q_HI.
+    """
     w, ux, uy, uz = q
     n2 = (w * w + ux * ux) + (uy * uy + uz * uz)
-    if not _numerics.Q_LO <= n2 <= _numerics.Q_HI:
+    if not _numerics.Q_LO <= n2 <= _numerics.Q_HI:  # NaN and inf fail too
+        if check:
+            raise _numerics.OutOfRange
         w, ux, uy, uz = _numerics.unit_floats(q) or q
         n2 = (w * w + ux * ux) + (uy * uy + uz * uz)
     s = 2.0 / n2
@@ -332,15 +326,6 @@ def rotate(q: F64, v: F64, out: F64 | None = None, check: bool = False) -> F64:
         t *= s
         np.add(v[..., i], t, out=r[..., i])
     return r
-
-
-def rotate_checked_one(q: list[float], v: list[float]) -> list[float]:
-    """:func:`rotate_one` for unvalidated floats: raises OutOfRange unless Q_LO <= |q|^2 <= Q_HI."""
-    w, x, y, z = q
-    n2 = (w * w + x * x) + (y * y + z * z)
-    if not _numerics.Q_LO <= n2 <= _numerics.Q_HI:
-        raise _numerics.OutOfRange
-    return rotate_one(q, v)
 
 
 # ---------------------------------------------------------------------------
@@ -411,12 +396,14 @@ def _from_unit_axis(k: F64, theta: F64, out: F64 | None = None) -> F64:
     return q
 
 
-def from_rotvec_one(v: list[float]) -> list[float]:
+def from_rotvec_one(v: list[float], check: bool = False) -> list[float]:
     r"""Unit quaternion :math:`(\cos\frac\theta2, \mathbf v \sin\frac\theta2 / \theta)` of a rotation vector.
 
     :math:`\theta = \lVert\mathbf v\rVert` (finite). Vectors shorter than
     1e-150 or longer than 1e150 go through the exactly scaled unit axis
     instead, so that tiny vectors keep their direction to full precision.
+    ``check``: the input is unvalidated; raise OutOfRange for those instead
+    (a norm in [TINY, HUGE] proves the entries finite).
     """
     x, y, z = v
     theta = math.sqrt((x * x + y * y) + z * z)
@@ -424,25 +411,15 @@ def from_rotvec_one(v: list[float]) -> list[float]:
         c, s = _numerics.half_sincos_float(theta)
         h = s / theta
         return [c, x * h, y * h, z * h]
-    return from_axis_angle_one(v, math.hypot(*v))
-
-
-def from_rotvec_checked_one(v: list[float]) -> list[float]:
-    """:func:`from_rotvec_one` for unvalidated floats: OutOfRange unless TINY <= |v| <= HUGE."""
-    x, y, z = v
-    if not _T2_LO <= (x * x + y * y) + z * z <= _T2_HI:  # NaN and inf fail too
+    if check:  # NaN and inf fail the test above too
         raise _numerics.OutOfRange
-    return from_rotvec_one(v)
-
-
-_T2_LO, _T2_HI = _numerics.TINY**2, _numerics.HUGE**2
+    return from_axis_angle_one(v, math.hypot(*v))
 
 
 def from_rotvec(v: F64, out: F64 | None = None, check: bool = False) -> F64:
     """:func:`from_rotvec_one` on arrays (..., 3) of vectors with finite norms.
 
-    ``check``: the input is unvalidated; raise OutOfRange unless every norm is
-    in [TINY, HUGE] (which proves the entries finite).
+    ``check``: as :func:`from_rotvec_one`.
     """
     n = v.size // 3
     q = np.empty(v.shape[:-1] + (4,)) if out is None else out
