@@ -178,28 +178,30 @@ def det3(R: F64) -> F64:
     )
 
 
-# Column dot products of R^T R as sums over rows of the flattened matrices: (A[k], B[k])
-# for k = 3 m .. 3 m + 2 are the entry pairs of dot product m (00, 11, 22, 01, 02, 12).
-_GRAM_A = np.array([0, 3, 6, 1, 4, 7, 2, 5, 8, 0, 3, 6, 0, 3, 6, 1, 4, 7])
-_GRAM_B = np.array([0, 3, 6, 1, 4, 7, 2, 5, 8, 1, 4, 7, 2, 5, 8, 2, 5, 8])
+# Products on transposed rows of flattened matrices, T[A[k]] * T[B[k]]: for k = 3 m .. 3 m + 2
+# the terms of column dot product m of R^T R (00, 11, 22, 01, 02, 12); then, from k = 18, the
+# cofactor products b1 c2, b2 c1, b0 c2, b2 c0, b0 c1, b1 c0 of rows b = R[1], c = R[2].
+_GRAM_COF_A = np.array([0, 3, 6, 1, 4, 7, 2, 5, 8, 0, 3, 6, 0, 3, 6, 1, 4, 7, 4, 5, 3, 5, 3, 4])
+_GRAM_COF_B = np.array([0, 3, 6, 1, 4, 7, 2, 5, 8, 1, 4, 7, 2, 5, 8, 2, 5, 8, 8, 7, 8, 6, 7, 6])
 FEW_MATRICES = 256
-"""Up to this many matrices :func:`orthogonality_error` works on transposed rows (fewer calls)."""
+"""Up to this many matrices :func:`orthogonality_and_det` works on transposed rows (fewer calls)."""
 
 
 def orthogonality_and_det(R: F64) -> tuple[F64, F64]:
-    """:func:`orthogonality_error` and :func:`det3` of the same matrices, in one pass for few.
+    """:func:`orthogonality_error` and :func:`det3` of the same matrices, bit for bit.
 
     For at most :data:`FEW_MATRICES` matrices, the 18 products of the six
     column dot products and the 6 of the first row's cofactors are one gather
-    and one multiply on transposed rows; the determinant is then det3's
-    arithmetic, :math:`(T_0 C_0 - T_1 C_1) + T_2 C_2`, bit for bit.
+    and one multiply on transposed rows (a dozen NumPy calls instead of some
+    forty on strided columns); the determinant is then det3's arithmetic,
+    :math:`(T_0 C_0 - T_1 C_1) + T_2 C_2`.
     """
     n = R.size // 9
     if not 0 < n <= FEW_MATRICES:
         return orthogonality_error(R), det3(R)
     T = np.ascontiguousarray(R.reshape(n, 9).T)
-    P = T.take(_ALL_A, axis=0)
-    P *= T.take(_ALL_B, axis=0)
+    P = T.take(_GRAM_COF_A, axis=0)
+    P *= T.take(_GRAM_COF_B, axis=0)
     D = np.add.reduce(P[:18].reshape(6, 3, n), axis=1)
     D[:3] -= 1.0
     err = np.abs(D, out=D).max(axis=0)
@@ -208,37 +210,22 @@ def orthogonality_and_det(R: F64) -> tuple[F64, F64]:
     det = np.subtract(C[0], C[1], out=C[0])
     det += C[2]
     shape = R.shape[:-2]
-    return np.where(np.isnan(err), np.inf, err).reshape(shape), det.reshape(shape)
-
-
-# the cofactor products b1 c2, b2 c1, b0 c2, b2 c0, b0 c1, b1 c0 of rows b = R[1], c = R[2]
-_ALL_A = np.concatenate([_GRAM_A, [4, 5, 3, 5, 3, 4]])
-_ALL_B = np.concatenate([_GRAM_B, [8, 7, 8, 6, 7, 6]])
-
-
-def _orthogonality_rows(T: F64) -> F64:
-    n = T.shape[1]
-    P = T.take(_GRAM_A, axis=0)
-    P *= T.take(_GRAM_B, axis=0)
-    D = np.add.reduce(P.reshape(6, 3, n), axis=1)
-    D[:3] -= 1.0
-    err: F64 = np.abs(D, out=D).max(axis=0)
-    return err
+    return _inf_for_nan(err).reshape(shape), det.reshape(shape)
 
 
 def orthogonality_error(R: F64) -> F64:
-    """max |R^T R - I| per matrix from the six column dot products (NaN if they overflow)."""
-    n = R.size // 9
-    if 0 < n <= FEW_MATRICES:  # a dozen NumPy calls on (18, n) rows instead of ~30 on columns
-        err = _orthogonality_rows(np.ascontiguousarray(R.reshape(n, 9).T)).reshape(R.shape[:-2])
-    else:
-        c0, c1, c2 = R[..., :, 0], R[..., :, 1], R[..., :, 2]
-        err = np.abs(dot(c0, c0) - 1.0)
-        for a, b in ((c1, c1), (c2, c2)):
-            err = np.fmax(err, np.abs(dot(a, b) - 1.0))
-        for a, b in ((c0, c1), (c0, c2), (c1, c2)):
-            err = np.fmax(err, np.abs(dot(a, b)))
-    # inf - inf in an overflowing dot product is NaN: report it as inf (not a rotation).
+    """max |R^T R - I| per matrix from the six column dot products (inf if they overflow)."""
+    c0, c1, c2 = R[..., :, 0], R[..., :, 1], R[..., :, 2]
+    err = np.abs(dot(c0, c0) - 1.0)
+    for a, b in ((c1, c1), (c2, c2)):
+        err = np.fmax(err, np.abs(dot(a, b) - 1.0))
+    for a, b in ((c0, c1), (c0, c2), (c1, c2)):
+        err = np.fmax(err, np.abs(dot(a, b)))
+    return _inf_for_nan(err)
+
+
+def _inf_for_nan(err: F64) -> F64:
+    """inf - inf in an overflowing dot product is NaN: report it as inf (not a rotation)."""
     return np.where(np.isnan(err), np.inf, err)
 
 
@@ -268,36 +255,38 @@ def half_sincos(angle: F64) -> tuple[F64, F64]:
 
     An angle equal to ``k * (pi / 2)`` in float64 (|k| <= 8) is taken as the
     exact quarter turn it names: its half-angle cosine and sine come from a
-    table, so that the matrices built from them have exact zeros and ones.
-    The test costs three elementwise passes and a count; the table lookup
-    runs only where it finds a quarter turn.
+    table (:func:`_exact_quarter_turns`), so that the matrices built from them
+    have exact zeros and ones.
     """
     if angle.ndim == 0:
         c0, s0 = half_sincos(angle.reshape(1))
         return c0.reshape(()), s0.reshape(())
     h = np.multiply(angle, 0.5)
     c, s = np.cos(h), np.sin(h)
-    exact = _quarter_turns(angle, h)
-    if exact is not None:
-        i = np.rint(angle[exact] * (1.0 / HALF_PI)).astype(np.int64) % 8
-        c[exact] = _HALF_COS_A[i]
-        s[exact] = _HALF_SIN_A[i]
+    _exact_quarter_turns(angle, c, s, h)
     return np.asarray(c), np.asarray(s)
 
 
-def _quarter_turns(angle: F64, buf: F64) -> NDArray[np.bool_] | None:
-    """Mask of the angles equal to ``k * (pi / 2)`` (|k| <= 8) in float64, or None if there are none.
+def _exact_quarter_turns(angle: F64, c: F64, s: F64, buf: F64, half: bool = True) -> None:
+    """Overwrite ``c`` and ``s`` with the exact table values where ``angle`` is ``k * (pi / 2)``.
 
-    ``buf`` (same shape, free to overwrite) saves an allocation.
+    ``k * (pi / 2)`` in float64 (|k| <= 8) counts as the exact quarter turn it
+    names; the table values are the cosine and sine of half the angle
+    (``half``) or of the angle. The test costs three elementwise passes and a
+    count, the lookup runs only where it finds one. ``buf`` (same shape, free
+    to overwrite) saves an allocation.
     """
     k = np.multiply(angle, 1.0 / HALF_PI, out=buf)
     np.rint(k, out=k)
     k *= HALF_PI
     exact: NDArray[np.bool_] = np.equal(k, angle)
     if not np.count_nonzero(exact):
-        return None
+        return
     exact &= np.abs(angle) <= _QUARTERS * HALF_PI  # |k| <= 8 (the product is exact)
-    return exact
+    i = np.rint(angle[exact] * (1.0 / HALF_PI)).astype(np.int64)
+    i = i % 8 if half else (i % 4) * 2  # the table is of k pi/4: a full angle k pi/2 is entry 2 k
+    c[exact] = _HALF_COS_A[i]
+    s[exact] = _HALF_SIN_A[i]
 
 
 def half_sincos_float(angle: float) -> tuple[float, float]:
@@ -337,11 +326,7 @@ def half_turn_pair(angle: F64) -> tuple[F64, F64]:
     np.multiply(tau, tau, out=a)
     np.subtract(1.0, a, out=a)
     tau *= 2.0
-    exact = _quarter_turns(angle, np.empty(angle.shape))
-    if exact is not None:
-        i = np.rint(angle[exact] * (1.0 / HALF_PI)).astype(np.int64) % 8
-        a[exact] = _HALF_COS_A[i]
-        b[exact] = _HALF_SIN_A[i]
+    _exact_quarter_turns(angle, a, b, np.empty(angle.shape))
     return a, b
 
 
@@ -369,9 +354,5 @@ def sincos(angle: F64) -> tuple[F64, F64]:
         c0, s0 = sincos(angle.reshape(1))
         return c0.reshape(()), s0.reshape(())
     c, s = np.cos(angle), np.sin(angle)
-    exact = _quarter_turns(angle, np.empty(angle.shape))
-    if exact is not None:
-        i = (np.rint(angle[exact] * (1.0 / HALF_PI)).astype(np.int64) % 4) * 2
-        c[exact] = _HALF_COS_A[i]
-        s[exact] = _HALF_SIN_A[i]
+    _exact_quarter_turns(angle, c, s, np.empty(angle.shape), half=False)
     return np.asarray(c), np.asarray(s)

@@ -387,10 +387,11 @@ def test_orthogonality_error_same_on_the_row_and_column_forms(n, monkeypatch):
     R = rl.so3.random(n, rng=rng) + 1e-7 * rng.normal(size=(n, 3, 3))
     R[0] *= 1e200  # overflowing dot products: inf, not NaN
     with np.errstate(over="ignore", invalid="ignore"):  # as its callers do
-        err = _numerics.orthogonality_error(R)
-        monkeypatch.setattr(_numerics, "FEW_MATRICES", 10**9 if n > 256 else 0)
-        other = _numerics.orthogonality_error(R)
-    np.testing.assert_array_equal(err, other)
+        err, det = _numerics.orthogonality_error(R), _numerics.det3(R)  # the column form
+        monkeypatch.setattr(_numerics, "FEW_MATRICES", 10**9)  # the row form, at every n
+        err_rows, det_rows = _numerics.orthogonality_and_det(R)
+    np.testing.assert_array_equal(err, err_rows)
+    np.testing.assert_array_equal(det, det_rows)
     assert err[0] == np.inf and (err[1:] < 1e-6).all()
 
 
