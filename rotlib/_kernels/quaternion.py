@@ -136,13 +136,7 @@ def matrix_rows(c: F64, out: F64, check: bool = False) -> F64:
     c = np.ascontiguousarray(c)
     buf = np.empty((19, n))
     t, p = buf[:9], buf[9:]  # t: the entries, row-major; p: scratch
-    with np.errstate(over="ignore", under="ignore", invalid="ignore") if check else _NO_CONTEXT:
-        sq = np.multiply(c, c, out=p[:4])
-        s = np.add(sq[0], sq[1], out=p[4])
-        s += np.add(sq[2], sq[3], out=p[5])
-    if check:
-        _check_range(s)
-    np.divide(2.0, s, out=s)
+    s = _two_over_sq_norms(c, p[:4], p[4], check)
     cs = np.multiply(c[1:], s, out=p[1:4])  # x s, y s, z s
     wv = np.multiply(c[0], cs, out=p[4:7])  # wx, wy, wz
     d = np.multiply(c[1:], cs, out=p[7:10])  # xx, yy, zz
@@ -164,11 +158,19 @@ def matrix_rows(c: F64, out: F64, check: bool = False) -> F64:
     return out
 
 
-def _check_range(s: F64) -> None:
-    if s.size and not (
-        np.minimum.reduce(s) >= _numerics.Q_LO and np.maximum.reduce(s) <= _numerics.Q_HI
-    ):  # NaN fails too
-        raise _numerics.OutOfRange
+def _two_over_sq_norms(c: F64, sq: F64, s: F64, check: bool) -> F64:
+    """``s = 2 / ((w^2 + x^2) + (y^2 + z^2))`` for the (4, n) rows ``c``, in ``s``; ``sq`` (4, n) is scratch.
+
+    ``check``: raise OutOfRange unless every squared norm is in [Q_LO, Q_HI] (NaN fails too).
+    """
+    with np.errstate(over="ignore", under="ignore", invalid="ignore") if check else _NO_CONTEXT:
+        np.multiply(c, c, out=sq)
+        np.add(sq[0], sq[1], out=s)
+        s += np.add(sq[2], sq[3], out=sq[2])
+    if check and s.size:
+        if not (np.minimum.reduce(s) >= _numerics.Q_LO and np.maximum.reduce(s) <= _numerics.Q_HI):
+            raise _numerics.OutOfRange
+    return np.divide(2.0, s, out=s)
 
 
 _NO_CONTEXT = contextlib.nullcontext()
@@ -179,13 +181,7 @@ def _matrix_rows_few(c: F64, out: F64, check: bool = False) -> F64:
     ce = np.empty((5, n))
     ce[:4] = c
     np.negative(c[0], out=ce[4])
-    with np.errstate(over="ignore", under="ignore", invalid="ignore") if check else _NO_CONTEXT:
-        sq = ce[:4] * ce[:4]
-        s = sq[0] + sq[1]
-        s += sq[2] + sq[3]
-    if check:
-        _check_range(s)
-    np.divide(2.0, s, out=s)
+    s = _two_over_sq_norms(ce[:4], np.empty((4, n)), np.empty(n), check)
     cs = ce[1:4] * s
     T = ce.take(_AB_ROW, axis=0)  # the 18 products M[_AB] = c_i * (s c_j), gathered
     T *= cs.take(_AB_COL, axis=0)  # from the factors (cheaper than all 15, then a gather)
