@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _batch, _validate
+from . import _batch, _numerics, _validate
 from ._kernels import quaternion as _q
 from ._numerics import unit_rows as _numerics_unit
 
@@ -256,7 +256,10 @@ def rotate(q: ArrayLike, v: ArrayLike) -> F64:
     """
     qf, vf = _validate.floats(q, 4), _validate.floats(v, 3)
     if qf is not None and vf is not None:
-        return np.array(_q.rotate_one(_validate.unit_quaternion_floats(qf), vf))
+        try:  # the normalization folds into the formula: q as it is when its scale is moderate
+            return np.array(_q.rotate_one(qf, vf, check=True))
+        except _numerics.OutOfRange:  # zero (the named error), tiny or huge
+            return np.array(_q.rotate_one(_validate.unit_quaternion_floats(qf), vf))
     qa, va = _validate.as_array(q, "q", (4,), finite=False), _validate.as_array(v, "v", (3,))
     batch = _validate.broadcast_batch(("q", qa, 1), ("v", va, 1))
     return _batch.dispatch_checked(  # zero, non-finite, tiny or huge q: validated in full
