@@ -248,6 +248,10 @@ def rotation_input(R: ArrayLike, name: str = "R") -> tuple[list[float] | None, F
     return None, check_rotations(arr, name, tol)
 
 
+def _zero_quaternion(name: str) -> ValueError:
+    return ValueError(f"{name} contains a zero quaternion, which represents no rotation")
+
+
 def as_quaternion(q: ArrayLike, name: str = "q") -> F64:
     """Validate quaternions (..., 4) (not normalized)."""
     return as_array(q, name, (4,))
@@ -257,7 +261,7 @@ def unit_quaternion(arr: F64, name: str = "q") -> F64:
     """Normalize validated float64 quaternions at any scale; a zero one raises."""
     u, n = _numerics.unit_rows(arr)
     if not (n > 0).all():
-        raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
+        raise _zero_quaternion(name)
     return u
 
 
@@ -274,7 +278,7 @@ def nonzero_quaternion(q: ArrayLike, name: str = "q") -> F64:
         require_finite(arr, name)
         # a zero squared norm: a zero quaternion, or a subnormal one (whose squares underflow)
         if not arr.any(axis=-1).all():
-            raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
+            raise _zero_quaternion(name)
         return arr
     return require_finite(arr, name)
 
@@ -283,7 +287,7 @@ def unit_quaternion_floats(q: list[float], name: str = "q") -> list[float]:
     """:func:`unit_quaternion` for four Python floats."""
     u = _numerics.unit_floats(q)
     if u is None:
-        raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
+        raise _zero_quaternion(name)
     return u
 
 
@@ -402,7 +406,7 @@ def moderate_quaternion(q: F64, name: str = "q") -> F64:
     n2 = _numerics.sq_norm(q)
     u, n = _numerics.unit_rows(q)
     if not (n > 0).all():
-        raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
+        raise _zero_quaternion(name)
     bad = ~((n2 >= _Q_LO) & (n2 <= _Q_HI))
     return np.where(bad[..., None], u, q)
 
