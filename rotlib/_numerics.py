@@ -134,11 +134,6 @@ def unit_rows(v: F64) -> tuple[F64, F64]:
     return out, n
 
 
-def norm_floats(*c: float) -> float:
-    """Euclidean norm of a few floats, scale-safe (``math.hypot``)."""
-    return math.hypot(*c)
-
-
 def unit_floats(c: list[float]) -> list[float] | None:
     """``c / |c|`` for a few floats; None for a zero vector.
 

@@ -232,22 +232,6 @@ def as_rotation_matrix(R: ArrayLike, name: str = "R", atol: float | None = None)
     return check_rotations(arr, name, tol)
 
 
-def rotation_input(R: ArrayLike, name: str = "R") -> tuple[list[float] | None, F64]:
-    """Validate rotation matrices: ``(nine floats, array)`` for one matrix, ``(None, array)`` else.
-
-    A single matrix is checked in Python floats; a batch, or a single matrix
-    that fails that check, gets the full check, which raises with the
-    diagnosis.
-    """
-    arr = as_array(R, name, (3, 3), finite=False)  # the rotation test proves finiteness
-    tol = rotation_tolerance(R if isinstance(R, np.ndarray) else None)
-    if arr.ndim == 2:
-        r = arr.ravel().tolist()
-        if _numerics.is_rotation_floats(r, tol):
-            return r, arr
-    return None, check_rotations(arr, name, tol)
-
-
 def _zero_quaternion(name: str) -> ValueError:
     return ValueError(f"{name} contains a zero quaternion, which represents no rotation")
 
