@@ -268,14 +268,6 @@ def solution_lines(nb) -> set[str]:
     return secret - elsewhere - {"return", "pass", "else:", "try:", ")", "]", "}"}
 
 
-def strip_outputs(nb) -> None:
-    for cell in nb.cells:
-        if cell.cell_type == "code":
-            cell.outputs = []
-            cell.execution_count = None
-        cell.get("metadata", {}).pop("execution", None)
-
-
 # --- the course: table of contents, labels, site URL, bibliography ----------------------
 
 

@@ -27,7 +27,6 @@ notebooks say the same).
 
 from __future__ import annotations
 
-import hashlib
 import html
 import shutil
 import sys
@@ -138,12 +137,6 @@ def replace_notebooks(app, exception):
         target.parent.mkdir(parents=True, exist_ok=True)
         nbformat.write(student, target)
     _write_downloads(app, outdir)
-
-
-def download_path(relpath: str) -> str:
-    """Where Sphinx's ``{download}`` puts a file (relative to the site root)."""
-    digest = hashlib.md5(relpath.encode(), usedforsecurity=False).hexdigest()
-    return f"_downloads/{digest}/{Path(relpath).name}"
 
 
 def setup(app):
