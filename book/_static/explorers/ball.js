@@ -18,12 +18,8 @@
   var AZ = -60, EL = 20;
 
   X.register("ball", function (root) {
-    var controls = el("div", { className: "rx-controls" });
-    var figures = el("div", { className: "rx-figures rx-two" });
-    var readout = el("div", { className: "rx-readout" });
-    // announced to screen readers only when it changes (not every readout on every step)
-    var status = el("p", { className: "rx-sr", role: "status" });
-    root.appendChild(controls); root.appendChild(figures); root.appendChild(readout); root.appendChild(status);
+    var layout = X.panes(root, "", "rx-two");
+    var controls = layout.controls, figures = layout.figures, readout = layout.readout, status = layout.status;
     var angle = X.slider(controls, { name: "angle", label: "Rotation angle", unit: "°", min: 0, max: 360, step: 1, value: 120, onchange: update });
     var az = X.slider(controls, { name: "azimuth", label: "Axis azimuth", unit: "°", min: -180, max: 180, step: 1, value: 30, onchange: update });
     var elev = X.slider(controls, { name: "elevation", label: "Axis elevation", unit: "°", min: -90, max: 90, step: 1, value: 20, onchange: update });

@@ -282,6 +282,20 @@
     });
   }
 
+  // An explorer's layout, appended to its container in this order: the controls, the figures,
+  // the readout and a status line announced to screen readers only when it changes (not
+  // every readout on every step). The two class strings add layout variants (rx-grid, rx-two).
+  function panes(root, controlsClass, figuresClass) {
+    var p = {
+      controls: el("div", { className: "rx-controls" + (controlsClass ? " " + controlsClass : "") }),
+      figures: el("div", { className: "rx-figures" + (figuresClass ? " " + figuresClass : "") }),
+      readout: el("div", { className: "rx-readout" }),
+      status: el("p", { className: "rx-sr", role: "status" }),
+    };
+    [p.controls, p.figures, p.readout, p.status].forEach(function (n) { root.appendChild(n); });
+    return p;
+  }
+
   // An explorer's readout: a definition list of [key, label, text, value] rows, replacing
   // what the container held. Each <dd> carries data-out (the key) and data-value (the
   // value as JSON), which the browser tests read.
@@ -301,7 +315,7 @@
   window.RotExplorers = {
     register: register, el: el, fmt: fmt, sci: sci, slider: slider, select: select, checkbox: checkbox,
     button: button, canvas: canvas, loop: loop, announce: announce, V: V, camera: camera, view: view, clear: clear,
-    readout: readout,
+    readout: readout, panes: panes,
   };
   if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", build);
 })();

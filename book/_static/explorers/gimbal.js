@@ -44,12 +44,8 @@
   }
 
   X.register("gimbal", function (root) {
-    var controls = el("div", { className: "rx-controls" });
-    var figures = el("div", { className: "rx-figures" });
-    var readout = el("div", { className: "rx-readout" });
-    // announced to screen readers only when it changes (not every readout on every step)
-    var status = el("p", { className: "rx-sr", role: "status" });
-    root.appendChild(controls); root.appendChild(figures); root.appendChild(readout); root.appendChild(status);
+    var layout = X.panes(root);
+    var controls = layout.controls, figures = layout.figures, readout = layout.readout, status = layout.status;
 
     var seqs = R.SEQUENCES;
     var seqSel = X.select(controls, {

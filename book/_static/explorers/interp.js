@@ -57,12 +57,8 @@
   }
 
   X.register("interp", function (root) {
-    var controls = el("div", { className: "rx-controls rx-grid" });
-    var figures = el("div", { className: "rx-figures rx-two" });
-    var readout = el("div", { className: "rx-readout" });
-    // announced to screen readers only when it changes (not every readout on every step)
-    var status = el("p", { className: "rx-sr", role: "status" });
-    root.appendChild(controls); root.appendChild(figures); root.appendChild(readout); root.appendChild(status);
+    var layout = X.panes(root, "rx-grid", "rx-two");
+    var controls = layout.controls, figures = layout.figures, readout = layout.readout, status = layout.status;
     var names = ["yaw", "pitch", "roll"], init = [[0, 0, 0], [160, 20, 50]];
     var ends = [0, 1].map(function (e) {
       return names.map(function (n, k) {
