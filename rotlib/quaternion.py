@@ -34,7 +34,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _batch, _numerics, _validate
 from ._kernels import quaternion as _q
-from ._numerics import unit_rows as _numerics_unit
 
 __all__ = [
     "identity",
@@ -161,7 +160,7 @@ def inverse(q: ArrayLike) -> F64:
     array([1., 0., 0., 0.])
     """
     q = _validate.as_quaternion(q, "q")
-    u, n = _numerics_unit(q)
+    u, n = _numerics.unit_rows(q)
     if not (n > 0).all():
         raise ValueError("q contains a zero quaternion, which has no inverse")
     if not (n >= _TINY_INVERTIBLE).all():
