@@ -15,8 +15,7 @@ module chooses between them, and between one call and a call per block:
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
-from types import MappingProxyType
+from collections.abc import Callable, Sequence
 from typing import Any, cast
 
 import numpy as np
@@ -38,11 +37,9 @@ temporaries, so blocks four times as long stay within 1.3x the output in memory 
 spend less time in per-call overhead."""
 
 
-_NO_KW: Mapping[str, Any] = MappingProxyType({})
-"""No keyword arguments for the kernels (``kw`` of :func:`small`, :func:`blockwise`, ``_dispatch``)."""
-
-_CHECK: Mapping[str, Any] = MappingProxyType({"check": True})
-"""The keyword that makes a kernel test its own input range (see :func:`dispatch_checked`)."""
+_CHECK: dict[str, Any] = {"check": True}
+"""The keyword that makes a kernel test its own input range (see :func:`dispatch_checked`); read only.
+A plain dict: ``**`` of a mappingproxy costs ~0.2 µs more per kernel call."""
 
 
 def rows(a: F64, t: int, batch: tuple[int, ...]) -> list[list[float]]:
@@ -60,13 +57,14 @@ def small(
     tails: Sequence[int],
     batch: tuple[int, ...],
     out_tails: tuple[int, ...] | list[tuple[int, ...]],
-    kw: Mapping[str, Any] = _NO_KW,
+    kw: dict[str, Any] | None = None,
 ) -> Any:
     """Apply a Python-float kernel row by row to a batch of at most :data:`SMALL` rotations."""
     cols: list[list[Any]] = [rows(a, t, batch) for a, t in zip(arrays, tails, strict=True)]
     # an input without trailing dimensions (an angle, t) reaches the kernel as a float
     cols = [[r[0] for r in c] if t == 0 else c for c, t in zip(cols, tails, strict=True)]
-    results = [kernel(*r, **kw) for r in zip(*cols, strict=True)]
+    rows_in = zip(*cols, strict=True)
+    results = [kernel(*r, **kw) for r in rows_in] if kw else [kernel(*r) for r in rows_in]
     if isinstance(out_tails, list):
         return tuple(
             np.array([res[i] for res in results], dtype=np.float64).reshape(batch + tail)
@@ -83,7 +81,7 @@ def blockwise(
     out_tails: tuple[int, ...] | list[tuple[int, ...]],
     block: int | None = None,
     out_dtypes: list[type] | None = None,
-    kw: Mapping[str, Any] = _NO_KW,
+    kw: dict[str, Any] | None = None,
 ) -> Any:
     """Apply an array kernel to a large batch block by block, so temporaries stay in cache.
 
@@ -106,7 +104,7 @@ def blockwise(
     ]
     for s in range(0, n, size):
         o = tuple(x[s : s + size] for x in outs)
-        kernel(*(f[s : s + size] for f in flat), out=o if multi else o[0], **kw)
+        kernel(*(f[s : s + size] for f in flat), out=o if multi else o[0], **(kw or {}))
     shaped = [o.reshape(batch + o.shape[1:]) for o in outs]
     return tuple(shaped) if multi else shaped[0]
 
@@ -139,7 +137,7 @@ def _dispatch(
     batch: tuple[int, ...] | None = None,
     out_dtypes: list[type] | None = None,
     block: int | None = None,
-    kw: Mapping[str, Any] = _NO_KW,
+    kw: dict[str, Any] | None = None,
 ) -> Any:
     if batch is None:
         if len(arrays) == 1:  # the common case, without NumPy's broadcast machinery
@@ -154,7 +152,7 @@ def _dispatch(
         # one float out per rotation (an angle): smaller blocks keep the temporaries below the output
         block = BLOCK // 2 if not isinstance(out_tails, list) and math.prod(out_tails) <= 1 else BLOCK
     if n <= max(block, BLOCK):
-        return many(*arrays, **kw)
+        return many(*arrays, **kw) if kw else many(*arrays)
     return blockwise(many, arrays, tails, batch, out_tails, block, out_dtypes, kw)
 
 
